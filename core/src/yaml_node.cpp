@@ -1,0 +1,193 @@
+#include "yaml_node.hpp"
+
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+
+namespace i2a::yaml {
+
+namespace {
+
+std::string join(std::initializer_list<const char*> items) {
+    std::string out;
+    for (const char* s : items) {
+        if (!out.empty()) out += ", ";
+        out += s;
+    }
+    return out;
+}
+
+int line_of(const YAML::Node& node, int fallback) {
+    const YAML::Mark mark = node.Mark();
+    return mark.line >= 0 ? mark.line + 1 : fallback;
+}
+
+std::string child_path(const std::string& parent, const std::string& key) {
+    return parent.empty() ? key : parent + "." + key;
+}
+
+Node parse(const std::string& text, const std::string& name) {
+    try {
+        YAML::Node root = YAML::Load(text);
+        return Node(std::make_shared<const std::string>(name), root, "", 1);
+    } catch (const YAML::Exception& e) {
+        throw ConfigError(name, e.mark.line >= 0 ? e.mark.line + 1 : 0, "", "malformed YAML: " + e.msg);
+    }
+}
+
+}  // namespace
+
+Node Node::load_file(const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    if (!in) throw ConfigError(path, 0, "", "cannot open file");
+    std::ostringstream text;
+    text << in.rdbuf();
+    return parse(text.str(), path);
+}
+
+Node Node::load_string(const std::string& text, const std::string& name) { return parse(text, name); }
+
+Node::Node(std::shared_ptr<const std::string> file, YAML::Node node, std::string path, int line)
+    : file_(std::move(file)), node_(std::move(node)), path_(std::move(path)), line_(line_of(node_, line)) {}
+
+bool Node::has(const std::string& key) const {
+    if (!node_.IsMap()) return false;
+    const YAML::Node child = node_[key];
+    return child.IsDefined() && !child.IsNull();
+}
+
+Node Node::operator[](const std::string& key) const {
+    if (defined() && !node_.IsMap()) fail("expected a mapping with key '" + key + "'");
+    YAML::Node child = node_.IsMap() ? node_[key] : YAML::Node(YAML::NodeType::Undefined);
+    return Node(file_, child, child_path(path_, key), line_);
+}
+
+std::vector<Node> Node::elements() const {
+    if (!node_.IsSequence()) fail("expected a list");
+    std::vector<Node> out;
+    std::size_t i = 0;
+    for (const YAML::Node& child : node_) {
+        out.emplace_back(file_, child, path_ + "[" + std::to_string(i++) + "]", line_);
+    }
+    return out;
+}
+
+std::vector<std::pair<std::string, Node>> Node::entries() const {
+    expect_map();
+    std::vector<std::pair<std::string, Node>> out;
+    for (const auto& kv : node_) {
+        const std::string key = kv.first.as<std::string>();
+        out.emplace_back(key, Node(file_, kv.second, child_path(path_, key), line_of(kv.first, line_)));
+    }
+    return out;
+}
+
+void Node::expect_map() const {
+    if (!node_.IsMap()) fail("expected a mapping");
+}
+
+void Node::expect_keys(std::initializer_list<const char*> allowed) const {
+    expect_map();
+    for (const auto& kv : node_) {
+        const std::string key = kv.first.as<std::string>();
+        bool known = false;
+        for (const char* a : allowed) known = known || key == a;
+        if (!known) {
+            throw ConfigError(*file_, line_of(kv.first, line_), child_path(path_, key),
+                              "unknown key (expected one of: " + join(allowed) + ")");
+        }
+    }
+}
+
+std::string Node::scalar() const {
+    if (!node_.IsDefined() || node_.IsNull()) fail("missing value");
+    if (!node_.IsScalar()) fail("expected a single value, not a list or mapping");
+    return node_.Scalar();
+}
+
+std::string Node::as_string() const { return scalar(); }
+
+bool Node::as_bool() const {
+    const std::string s = scalar();
+    if (s == "true" || s == "yes" || s == "on") return true;
+    if (s == "false" || s == "no" || s == "off") return false;
+    fail("expected true or false, got '" + s + "'");
+}
+
+std::int64_t Node::as_int(std::int64_t min, std::int64_t max) const {
+    const std::string s = scalar();
+    errno = 0;
+    char* end = nullptr;
+    const long long v = std::strtoll(s.c_str(), &end, 10);
+    if (s.empty() || *end != '\0' || errno == ERANGE) fail("expected an integer, got '" + s + "'");
+    if (v < min || v > max) {
+        fail("value " + s + " is out of range [" + std::to_string(min) + ", " + std::to_string(max) + "]");
+    }
+    return v;
+}
+
+double Node::as_double() const {
+    const std::string s = scalar();
+    char* end = nullptr;
+    const double v = std::strtod(s.c_str(), &end);
+    if (s.empty() || *end != '\0' || !std::isfinite(v)) fail("expected a number, got '" + s + "'");
+    return v;
+}
+
+std::vector<std::string> Node::as_string_list() const {
+    if (node_.IsScalar()) return {scalar()};
+    std::vector<std::string> out;
+    for (const Node& e : elements()) out.push_back(e.as_string());
+    return out;
+}
+
+std::optional<std::chrono::nanoseconds> Node::as_duration() const {
+    const std::string s = scalar();
+    if (s == "infinite" || s == "inf") return std::nullopt;
+    char* end = nullptr;
+    const double v = std::strtod(s.c_str(), &end);
+    const std::string unit(end);
+    double scale = 0;
+    if (unit == "ns") scale = 1;
+    else if (unit == "us") scale = 1e3;
+    else if (unit == "ms") scale = 1e6;
+    else if (unit == "s") scale = 1e9;
+    else if (unit == "min") scale = 60e9;
+    if (end == s.c_str() || scale == 0 || !std::isfinite(v) || v < 0) {
+        fail("expected a duration such as 250ms, 2s, 100us or 'infinite', got '" + s + "'");
+    }
+    return std::chrono::nanoseconds(static_cast<std::int64_t>(std::llround(v * scale)));
+}
+
+std::uint64_t Node::as_bytes() const {
+    const std::string s = scalar();
+    char* end = nullptr;
+    errno = 0;
+    const unsigned long long v = std::strtoull(s.c_str(), &end, 10);
+    const std::string unit(end);
+    std::uint64_t scale = 0;
+    if (unit.empty() || unit == "B") scale = 1;
+    else if (unit == "KiB") scale = 1ull << 10;
+    else if (unit == "MiB") scale = 1ull << 20;
+    else if (unit == "GiB") scale = 1ull << 30;
+    if (end == s.c_str() || scale == 0 || errno == ERANGE || s[0] == '-') {
+        fail("expected a byte count such as 65536, 150KiB or 4MiB, got '" + s + "'");
+    }
+    return v * scale;
+}
+
+std::size_t Node::as_choice(std::initializer_list<const char*> choices) const {
+    const std::string s = scalar();
+    std::size_t i = 0;
+    for (const char* c : choices) {
+        if (s == c) return i;
+        ++i;
+    }
+    fail("unknown value '" + s + "' (expected one of: " + join(choices) + ")");
+}
+
+void Node::fail(const std::string& message) const { throw ConfigError(*file_, line_, path_, message); }
+
+}  // namespace i2a::yaml

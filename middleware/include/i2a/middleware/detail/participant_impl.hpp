@@ -1,0 +1,16 @@
+// Template bodies of i2a::mw::Participant. Included from participant.hpp only.
+#pragma once
+
+namespace i2a::mw {
+
+template <class T>
+Writer<T> Participant::create_writer(const QosProfile& qos, std::string_view topic) {
+    return Writer<T>(backend_, make_spec(message_traits<T>::kind, qos, topic));
+}
+
+template <class T>
+Reader<T> Participant::create_reader(const QosProfile& qos, std::string_view topic) {
+    return Reader<T>(backend_, make_spec(message_traits<T>::kind, qos, topic));
+}
+
+}  // namespace i2a::mw

@@ -1,0 +1,1 @@
+# planner_gateway — filled in by its component.
