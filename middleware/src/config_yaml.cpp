@@ -97,9 +97,11 @@ QosSet parse_qos(const yaml::Node& q, QosCheck check) {
     if (q.has("profiles")) {
         for (const auto& [name, node] : q["profiles"].entries()) {
             node.expect_keys({"base", I2A_QOS_FIELDS});
-            QosProfile p = node.has("base") ? set.profile(node["base"].as_string()) : QosProfile{};
-            if (node.has("base") && !set.profiles.count(node["base"].as_string())) {
-                node["base"].fail("unknown base profile");
+            QosProfile p;
+            if (node.has("base")) {
+                const std::string base = node["base"].as_string();
+                if (!set.profiles.count(base)) node["base"].fail("unknown base profile '" + base + "'");
+                p = set.profiles.at(base);
             }
             apply_fields(node, p);
             p.name = name;
