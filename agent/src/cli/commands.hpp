@@ -1,0 +1,35 @@
+// i2a command line — subcommand registration. Each group adds its subcommands to the app and
+// returns the action to run when one of them was chosen.
+#pragma once
+
+#include <CLI/CLI.hpp>
+
+#include <atomic>
+#include <functional>
+#include <string>
+
+#include "i2a/middleware/config.hpp"
+
+namespace i2a::cli {
+
+/// Set by SIGINT/SIGTERM; long-running commands poll it.
+std::atomic<bool>& stop_requested();
+
+/// The flags every DDS command shares: --config (a scenario YAML: its transport and qos
+/// sections), --vendor and --domain (which override the file).
+struct TransportFlags {
+    std::string config;
+    std::string vendor;
+    int domain = -1;
+
+    void add_to(CLI::App& cmd);
+    /// The middleware configuration the flags describe. Throws i2a::ConfigError.
+    mw::MiddlewareConfig resolve() const;
+};
+
+using Action = std::function<int()>;
+
+/// ping, pong, echo, and bench transport / raw-pong.
+void add_transport_commands(CLI::App& app, CLI::App& bench, Action& action);
+
+}  // namespace i2a::cli

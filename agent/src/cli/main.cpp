@@ -1,0 +1,47 @@
+// i2a — the command line: transport tools, benchmarks, planners.
+#include <csignal>
+#include <iostream>
+
+#include "commands.hpp"
+#include "i2a/core/error.hpp"
+#include "i2a/core/version.hpp"
+
+namespace i2a::cli {
+
+std::atomic<bool>& stop_requested() {
+    static std::atomic<bool> flag{false};
+    return flag;
+}
+
+}  // namespace i2a::cli
+
+namespace {
+
+void on_signal(int) { i2a::cli::stop_requested().store(true); }
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    CLI::App app{"i2a — middleware for instructable agents: a slow planner instructs a fast controller over DDS"};
+    app.set_version_flag("--version", std::string("i2a ") + i2a::version_string);
+    app.require_subcommand(1);
+    CLI::App* bench = app.add_subcommand("bench", "Benchmarks that print figures next to their reference");
+    bench->require_subcommand(1);
+
+    i2a::cli::Action action;
+    i2a::cli::add_transport_commands(app, *bench, action);
+
+    try {
+        app.parse(argc, argv);
+    } catch (const CLI::ParseError& e) {
+        return app.exit(e);
+    }
+    std::signal(SIGINT, on_signal);
+    std::signal(SIGTERM, on_signal);
+    try {
+        return action ? action() : 0;
+    } catch (const std::exception& e) {
+        std::cerr << "i2a: error: " << e.what() << "\n";
+        return 1;
+    }
+}
