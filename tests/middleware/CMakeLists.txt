@@ -12,3 +12,16 @@ foreach(vendor ${backends})
     PROPERTIES LABELS conformance ENVIRONMENT "I2A_TEST_VENDOR=${vendor}" TIMEOUT 120
     DISCOVERY_TIMEOUT 60)
 endforeach()
+
+add_executable(interop_peer interop_peer.cpp)
+target_link_libraries(interop_peer PRIVATE i2a::middleware CLI11::CLI11)
+i2a_target_warnings(interop_peer)
+i2a_add_test(middleware_interop_test LABEL integration SOURCES interop_test.cpp
+  LIBRARIES i2a::middleware i2a_bench_transport TIMEOUT 180)
+target_compile_definitions(middleware_interop_test PRIVATE I2A_INTEROP_PEER="$<TARGET_FILE:interop_peer>")
+add_dependencies(middleware_interop_test interop_peer)
+
+i2a_add_test(middleware_netns_test LABEL integration SOURCES netns_test.cpp
+  LIBRARIES i2a::middleware nlohmann_json::nlohmann_json TIMEOUT 180)
+target_compile_definitions(middleware_netns_test PRIVATE I2A_CLI="$<TARGET_FILE:i2a>")
+add_dependencies(middleware_netns_test i2a)
