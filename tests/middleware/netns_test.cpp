@@ -82,7 +82,7 @@ TEST_P(LoopbackOnly, PingPongWorksFromTheNetworkSectionAlone) {
 INSTANTIATE_TEST_SUITE_P(Vendors, LoopbackOnly,
                          ::testing::Values(std::make_pair(std::string("fastdds"), std::string("cyclonedds")),
                                            std::make_pair(std::string("cyclonedds"), std::string("fastdds"))),
-                         [](const auto& info) { return info.param.first + "_ping_" + info.param.second + "_pong"; });
+                         [](const auto& param_info) { return param_info.param.first + "_ping_" + param_info.param.second + "_pong"; });
 
 }  // namespace
 }  // namespace i2a::test
