@@ -1,0 +1,27 @@
+# Fails when a public header includes, directly or through other headers, a DDS vendor header,
+# yaml-cpp, curl, OpenCV, Eigen, tinyxml2 or libtorch. Uses the compiler's -H include trace.
+set(forbidden "/fastdds/|/fastrtps/|/fastcdr/|/dds/|/ddsc/|/ddsrt/|/yaml-cpp/|/curl/|/opencv4?/|/eigen3/|tinyxml2|/torch/")
+set(flags "")
+foreach(dir ${INCLUDES})
+  list(APPEND flags "-I${dir}")
+endforeach()
+set(failures "")
+list(LENGTH HEADERS count)
+foreach(header ${HEADERS})
+  execute_process(
+    COMMAND ${COMPILER} -std=c++17 -x c++ -fsyntax-only -H ${flags} ${header}
+    RESULT_VARIABLE rc ERROR_VARIABLE trace OUTPUT_QUIET)
+  if(NOT rc EQUAL 0)
+    string(APPEND failures "\n${header}: does not compile alone:\n${trace}")
+    continue()
+  endif()
+  string(REGEX MATCHALL "[^\n]*(${forbidden})[^\n]*" hits "${trace}")
+  if(hits)
+    list(GET hits 0 first)
+    string(APPEND failures "\n${header}: pulls in ${first}")
+  endif()
+endforeach()
+if(failures)
+  message(FATAL_ERROR "public headers with forbidden includes:${failures}")
+endif()
+message(STATUS "${count} public headers checked: none includes a vendor or third-party heavy header")
