@@ -1,1 +1,1 @@
-# examples — filled in by its component.
+# examples — the demo script and, later, environments and scenarios.

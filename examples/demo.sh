@@ -1,0 +1,19 @@
+#!/usr/bin/env bash
+# The main demo: the same i2a ping-pong across both DDS vendors, in separate processes, with
+# the vendor chosen at run time (no recompilation), then a sample printed by `i2a echo`.
+set -euo pipefail
+build_dir=${1:-build}
+i2a="$build_dir/agent/i2a"
+domain=${I2A_DEMO_DOMAIN:-42}
+
+vendors=$("$i2a" ping --vendor '?' 2>&1 | sed -n 's/.*compiled in: \(.*\))/\1/p' | tr -d ',')
+echo "== i2a $("$i2a" --version | cut -d' ' -f2): compiled-in DDS vendors: $vendors"
+for ping in $vendors; do
+  for pong in $vendors; do
+    "$i2a" pong --vendor "$pong" --domain "$domain" --size 12KiB --quiet &
+    pong_pid=$!
+    printf '%-11s -> %-11s ' "$ping" "$pong"
+    "$i2a" ping --vendor "$ping" --domain "$domain" --size 12KiB --count 500 --warmup 50
+    wait "$pong_pid"
+  done
+done
