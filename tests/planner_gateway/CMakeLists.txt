@@ -1,0 +1,10 @@
+# Planner gateway tests. The loopback chat-completions fixture is shared by the HTTP tests.
+# Debian builds cpp-httplib as a shared library (no CMake package), so find it by hand.
+find_library(I2A_CPP_HTTPLIB cpp-httplib REQUIRED)
+add_library(i2a_pg_chat_server STATIC chat_server.cpp)
+target_link_libraries(i2a_pg_chat_server PUBLIC Threads::Threads PRIVATE ${I2A_CPP_HTTPLIB} nlohmann_json::nlohmann_json)
+i2a_target_warnings(i2a_pg_chat_server)
+
+i2a_add_test(test_planner_openai LABEL integration
+  SOURCES test_openai_planner.cpp
+  LIBRARIES i2a::planner_gateway i2a_pg_chat_server nlohmann_json::nlohmann_json)
