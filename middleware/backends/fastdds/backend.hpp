@@ -1,0 +1,156 @@
+// i2a — the Fast DDS backend's private declarations: vendor handles, the shared participant core,
+// the one error helper, and the QoS mapping used by the writer and reader files.
+//
+// Ownership: a ParticipantCore owns the DomainParticipant and its topics. The participant backend
+// and every writer/reader hold it by shared_ptr, so the vendor participant outlives each endpoint
+// whatever order the API objects are destroyed in. Each endpoint owns its own publisher or
+// subscriber (partitions are per endpoint), its listener and its vendor writer or reader, declared
+// in that order so the vendor entity is deleted first and its listener only afterwards.
+#pragma once
+
+#include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/publisher/Publisher.hpp>
+#include <fastdds/dds/publisher/qos/DataWriterQos.hpp>
+#include <fastdds/dds/subscriber/DataReader.hpp>
+#include <fastdds/dds/subscriber/Subscriber.hpp>
+#include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
+#include <fastdds/dds/topic/Topic.hpp>
+
+#include <array>
+#include <chrono>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <string>
+
+#include "i2a/middleware/transport.hpp"
+
+namespace i2a::mw::fastdds {
+
+namespace dds = eprosima::fastdds::dds;
+using ReturnCode = eprosima::fastrtps::types::ReturnCode_t;
+
+inline constexpr const char* vendor_name = "fastdds";
+
+// ---- the one place where vendor failures become i2a errors ----
+
+/// Throws i2a::TransportError "fastdds: <what>: <why>".
+[[noreturn]] void fail(const std::string& what, const std::string& why);
+/// Throws unless `rc` is OK, naming the return code.
+void check(ReturnCode rc, const std::string& what);
+/// Throws when a create_* call returned null (Fast DDS logs the reason itself).
+template <class T>
+T* check_created(T* entity, const std::string& what) {
+    if (entity == nullptr) fail(what, "refused by Fast DDS (its log above says why)");
+    return entity;
+}
+/// "RETCODE_TIMEOUT", ... for messages.
+const char* return_code_name(ReturnCode rc) noexcept;
+
+// ---- move-only vendor handles ----
+
+struct ParticipantDeleter {
+    void operator()(dds::DomainParticipant* p) const noexcept;
+};
+struct TopicDeleter {
+    dds::DomainParticipant* owner = nullptr;
+    void operator()(dds::Topic* t) const noexcept { owner->delete_topic(t); }
+};
+struct PublisherDeleter {
+    dds::DomainParticipant* owner = nullptr;
+    void operator()(dds::Publisher* p) const noexcept { owner->delete_publisher(p); }
+};
+struct SubscriberDeleter {
+    dds::DomainParticipant* owner = nullptr;
+    void operator()(dds::Subscriber* s) const noexcept { owner->delete_subscriber(s); }
+};
+struct DataWriterDeleter {
+    dds::Publisher* owner = nullptr;
+    void operator()(dds::DataWriter* w) const noexcept {
+        // Stop callbacks first: a late one must not reach a listener about to be destroyed.
+        w->set_listener(nullptr, dds::StatusMask::none());
+        owner->delete_datawriter(w);
+    }
+};
+struct DataReaderDeleter {
+    dds::Subscriber* owner = nullptr;
+    void operator()(dds::DataReader* r) const noexcept {
+        r->set_listener(nullptr, dds::StatusMask::none());
+        owner->delete_datareader(r);
+    }
+};
+
+using ParticipantHandle = std::unique_ptr<dds::DomainParticipant, ParticipantDeleter>;
+using TopicHandle = std::unique_ptr<dds::Topic, TopicDeleter>;
+using PublisherHandle = std::unique_ptr<dds::Publisher, PublisherDeleter>;
+using SubscriberHandle = std::unique_ptr<dds::Subscriber, SubscriberDeleter>;
+using DataWriterHandle = std::unique_ptr<dds::DataWriter, DataWriterDeleter>;
+using DataReaderHandle = std::unique_ptr<dds::DataReader, DataReaderDeleter>;
+
+// ---- the participant shared by its endpoints ----
+
+/// The default profiles a vendor XML file marks with is_default_profile="true".
+struct XmlDefaults {
+    std::string file;
+    std::string participant;
+    std::string data_writer;
+    std::string data_reader;
+};
+
+class ParticipantCore {
+public:
+    /// Creates the vendor participant (network section and vendor XML applied). Throws TransportError.
+    explicit ParticipantCore(const TransportConfig& config);
+    ParticipantCore(const ParticipantCore&) = delete;
+    ParticipantCore& operator=(const ParticipantCore&) = delete;
+    ~ParticipantCore() = default;
+
+    dds::DomainParticipant& participant() const noexcept { return *participant_; }
+    const XmlDefaults& xml() const noexcept { return xml_; }
+    std::int32_t domain_id() const noexcept { return domain_id_; }
+
+    /// The topic `name` of `kind`, registering the type and creating the topic on first use.
+    /// Throws TransportError when the name is already used with another type. Thread-safe.
+    dds::Topic& topic(const std::string& name, MessageKind kind);
+
+private:
+    // Declared first so it is destroyed last, after the topics that belong to it.
+    ParticipantHandle participant_;
+    XmlDefaults xml_;
+    std::int32_t domain_id_ = 0;
+    std::mutex mutex_;
+    std::array<bool, message_kind_count> registered_{};
+    std::map<std::string, std::pair<MessageKind, TopicHandle>> topics_;
+};
+
+/// Registers the thread-safe type support of `kind` on `participant` (defined with the wire types).
+void register_wire_type(dds::DomainParticipant& participant, MessageKind kind);
+
+// ---- QoS mapping (qos.cpp) ----
+
+/// The vendor duration of an i2a one (absent = infinite).
+eprosima::fastrtps::Duration_t to_duration(const OptionalDuration& d) noexcept;
+eprosima::fastrtps::Duration_t to_duration(std::chrono::nanoseconds d) noexcept;
+
+/// The writer QoS of `spec`: the XML default data_writer profile when the file has one (else the
+/// backend's base), with every field of the i2a profile applied on top.
+dds::DataWriterQos writer_qos(const ParticipantCore& core, dds::Publisher& publisher, const QosProfile& qos);
+/// The reader QoS, as writer_qos.
+dds::DataReaderQos reader_qos(const ParticipantCore& core, dds::Subscriber& subscriber, const QosProfile& qos);
+/// Publisher / subscriber QoS carrying the profile's partitions (empty = the default partition).
+dds::PublisherQos publisher_qos(const QosProfile& qos);
+dds::SubscriberQos subscriber_qos(const QosProfile& qos);
+
+// ---- endpoints (writer.cpp, reader.cpp) ----
+
+std::unique_ptr<WriterBackend> make_writer(std::shared_ptr<ParticipantCore> core, const EndpointSpec& spec,
+                                           EndpointState& state);
+std::unique_ptr<ReaderBackend> make_reader(std::shared_ptr<ParticipantCore> core, const EndpointSpec& spec,
+                                           EndpointState& state);
+
+/// "fastdds writer on 'i2a/observation'" and the like, for error messages.
+std::string describe(const char* endpoint, const EndpointSpec& spec);
+
+}  // namespace i2a::mw::fastdds

@@ -1,0 +1,313 @@
+// The Fast DDS participant: vendor XML, the network section, type and topic registration, and the
+// backend's one error helper.
+#include <arpa/inet.h>
+#include <ifaddrs.h>
+#include <netdb.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
+#include <tinyxml2.h>
+
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
+#include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
+#include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
+#include <fastrtps/utils/IPLocator.h>
+
+#include <algorithm>
+#include <cstring>
+
+#include "backend.hpp"
+#include "i2a/core/error.hpp"
+#include "wire_types.hpp"
+
+namespace i2a::mw::fastdds {
+
+// ---- errors ----
+
+const char* return_code_name(ReturnCode rc) noexcept {
+    switch (rc()) {
+        case ReturnCode::RETCODE_OK: return "RETCODE_OK";
+        case ReturnCode::RETCODE_ERROR: return "RETCODE_ERROR";
+        case ReturnCode::RETCODE_UNSUPPORTED: return "RETCODE_UNSUPPORTED";
+        case ReturnCode::RETCODE_BAD_PARAMETER: return "RETCODE_BAD_PARAMETER";
+        case ReturnCode::RETCODE_PRECONDITION_NOT_MET: return "RETCODE_PRECONDITION_NOT_MET";
+        case ReturnCode::RETCODE_OUT_OF_RESOURCES: return "RETCODE_OUT_OF_RESOURCES";
+        case ReturnCode::RETCODE_NOT_ENABLED: return "RETCODE_NOT_ENABLED";
+        case ReturnCode::RETCODE_IMMUTABLE_POLICY: return "RETCODE_IMMUTABLE_POLICY";
+        case ReturnCode::RETCODE_INCONSISTENT_POLICY: return "RETCODE_INCONSISTENT_POLICY";
+        case ReturnCode::RETCODE_ALREADY_DELETED: return "RETCODE_ALREADY_DELETED";
+        case ReturnCode::RETCODE_TIMEOUT: return "RETCODE_TIMEOUT";
+        case ReturnCode::RETCODE_NO_DATA: return "RETCODE_NO_DATA";
+        case ReturnCode::RETCODE_ILLEGAL_OPERATION: return "RETCODE_ILLEGAL_OPERATION";
+        case ReturnCode::RETCODE_NOT_ALLOWED_BY_SECURITY: return "RETCODE_NOT_ALLOWED_BY_SECURITY";
+    }
+    return "unknown return code";
+}
+
+void fail(const std::string& what, const std::string& why) {
+    throw TransportError(std::string(vendor_name) + ": " + what + ": " + why);
+}
+
+void check(ReturnCode rc, const std::string& what) {
+    if (rc != ReturnCode::RETCODE_OK) fail(what, return_code_name(rc));
+}
+
+std::string describe(const char* endpoint, const EndpointSpec& spec) {
+    return std::string(endpoint) + " of " + std::string(type_name(spec.kind)) + " on '" + spec.topic + "'";
+}
+
+void ParticipantDeleter::operator()(dds::DomainParticipant* p) const noexcept {
+    // Everything i2a created is gone by now (endpoints hold the core); this catches the rest.
+    p->delete_contained_entities();
+    dds::DomainParticipantFactory::get_instance()->delete_participant(p);
+}
+
+// ---- types ----
+
+void register_wire_type(dds::DomainParticipant& participant, MessageKind kind) {
+    dds::TypeSupport type =
+        with_kind(kind, [](auto k) { return dds::TypeSupport(new SafeTypeSupport<decltype(k)::value>()); });
+    check(type.register_type(&participant), "registering type " + std::string(type_name(kind)));
+}
+
+// ---- vendor XML ----
+
+namespace {
+
+// The file's own default profiles. Fast DDS keeps defaults in one process-wide profile manager, so
+// asking it for "the default" would mix files of different participants; the names are read here.
+XmlDefaults scan_xml_defaults(const std::string& file) {
+    XmlDefaults out;
+    out.file = file;
+    tinyxml2::XMLDocument doc;
+    if (doc.LoadFile(file.c_str()) != tinyxml2::XML_SUCCESS) return out;  // Fast DDS reports it below
+    const tinyxml2::XMLElement* profiles = doc.FirstChildElement("profiles");
+    if (profiles == nullptr) {
+        const tinyxml2::XMLElement* root = doc.FirstChildElement("dds");
+        if (root != nullptr) profiles = root->FirstChildElement("profiles");
+    }
+    if (profiles == nullptr) return out;
+    for (const tinyxml2::XMLElement* e = profiles->FirstChildElement(); e != nullptr; e = e->NextSiblingElement()) {
+        const char* is_default = e->Attribute("is_default_profile");
+        const char* name = e->Attribute("profile_name");
+        if (name == nullptr || is_default == nullptr || std::strcmp(is_default, "true") != 0) continue;
+        const std::string element = e->Name();
+        if (element == "participant") out.participant = name;
+        if (element == "data_writer" || element == "publisher") out.data_writer = name;
+        if (element == "data_reader" || element == "subscriber") out.data_reader = name;
+    }
+    return out;
+}
+
+// ---- network section ----
+
+using eprosima::fastdds::rtps::SharedMemTransportDescriptor;
+using eprosima::fastdds::rtps::UDPv4TransportDescriptor;
+using eprosima::fastrtps::rtps::IPLocator;
+using eprosima::fastrtps::rtps::Locator_t;
+
+bool is_ipv4(const std::string& text) {
+    in_addr addr{};
+    return inet_pton(AF_INET, text.c_str(), &addr) == 1;
+}
+
+bool is_loopback(const std::string& ipv4) { return ipv4.rfind("127.", 0) == 0; }
+
+struct HostAddress {
+    std::string interface;
+    std::string ipv4;
+};
+
+std::vector<HostAddress> host_addresses() {
+    std::vector<HostAddress> out;
+    ifaddrs* list = nullptr;
+    if (getifaddrs(&list) != 0) return out;
+    for (const ifaddrs* it = list; it != nullptr; it = it->ifa_next) {
+        if (it->ifa_addr == nullptr || it->ifa_addr->sa_family != AF_INET) continue;
+        char text[INET_ADDRSTRLEN] = {};
+        const auto* addr = reinterpret_cast<const sockaddr_in*>(it->ifa_addr);
+        if (inet_ntop(AF_INET, &addr->sin_addr, text, sizeof(text)) != nullptr) out.push_back({it->ifa_name, text});
+    }
+    freeifaddrs(list);
+    return out;
+}
+
+// Interface names and addresses to the IPv4 addresses Fast DDS's whitelist wants (2.9 matches
+// addresses only, and silently drops every entry it does not find, so unknown entries fail here).
+std::vector<std::string> whitelist(const std::vector<std::string>& entries) {
+    const std::vector<HostAddress> host = host_addresses();
+    std::vector<std::string> out;
+    for (const std::string& entry : entries) {
+        bool found = false;
+        for (const HostAddress& h : host) {
+            if (h.interface == entry || h.ipv4 == entry) {
+                if (std::find(out.begin(), out.end(), h.ipv4) == out.end()) out.push_back(h.ipv4);
+                found = true;
+            }
+        }
+        if (!found) {
+            std::string have;
+            for (const HostAddress& h : host) have += (have.empty() ? "" : ", ") + h.interface + " " + h.ipv4;
+            fail("transport.network.interfaces",
+                 "'" + entry + "' is neither an IPv4 interface nor an address of this host (it has: " + have + ")");
+        }
+    }
+    return out;
+}
+
+std::string resolve_peer(const std::string& peer) {
+    if (is_ipv4(peer)) return peer;
+    addrinfo hints{};
+    hints.ai_family = AF_INET;
+    addrinfo* result = nullptr;
+    const int rc = getaddrinfo(peer.c_str(), nullptr, &hints, &result);
+    if (rc != 0 || result == nullptr) {
+        fail("transport.network.initial_peers",
+             "cannot resolve '" + peer + "' to an IPv4 address: " + gai_strerror(rc));
+    }
+    char text[INET_ADDRSTRLEN] = {};
+    inet_ntop(AF_INET, &reinterpret_cast<const sockaddr_in*>(result->ai_addr)->sin_addr, text, sizeof(text));
+    freeaddrinfo(result);
+    return text;
+}
+
+Locator_t udp_locator(const std::string& ipv4, std::uint32_t port) {
+    Locator_t locator;
+    locator.kind = LOCATOR_KIND_UDPv4;
+    IPLocator::setIPv4(locator, ipv4);
+    locator.port = port;
+    return locator;
+}
+
+// Fast DDS's built-in transport pair (UDPv4 + shared memory), made explicit so that the peer range
+// can be set on it. The sizes are the ones Fast DDS itself gives the built-in pair.
+void add_builtin_transports(dds::DomainParticipantQos& qos, const std::vector<std::string>& udp_whitelist,
+                            bool with_shm) {
+    auto udp = std::make_shared<UDPv4TransportDescriptor>();
+    udp->sendBufferSize = qos.transport().send_socket_buffer_size;
+    udp->receiveBufferSize = qos.transport().listen_socket_buffer_size;
+    udp->interfaceWhiteList = udp_whitelist;
+    qos.transport().user_transports.insert(qos.transport().user_transports.begin(), udp);
+    if (with_shm) {
+        auto shm = std::make_shared<SharedMemTransportDescriptor>();
+        shm->segment_size(2 * std::max(udp->sendBufferSize, udp->receiveBufferSize));
+        shm->max_message_size(udp->max_message_size());
+        qos.transport().user_transports.insert(qos.transport().user_transports.begin() + 1, shm);
+    }
+    qos.transport().use_builtin_transports = false;
+}
+
+// Renders the YAML network section on top of `qos` (which may come from the vendor XML). Each
+// setting applies only where the YAML departs from "the vendor's choice": interfaces listed,
+// multicast off, peers given. The peer range always applies (Fast DDS's default of 4 is too few
+// for unicast discovery among 10 participants).
+void apply_network(const NetworkConfig& net, std::int32_t domain_id, dds::DomainParticipantQos& qos) {
+    auto& builtin = qos.wire_protocol().builtin;
+    if (!net.interfaces.empty()) {
+        const std::vector<std::string> addresses = whitelist(net.interfaces);
+        // Shared memory never leaves the host: it stays when loopback is allowed, goes otherwise.
+        const bool loopback = std::any_of(addresses.begin(), addresses.end(), is_loopback);
+        qos.transport().user_transports.clear();
+        add_builtin_transports(qos, addresses, loopback);
+    } else if (qos.transport().use_builtin_transports) {
+        add_builtin_transports(qos, {}, true);
+    }
+    const auto range = static_cast<std::uint32_t>(net.max_participant_index) + 1;
+    for (auto& transport : qos.transport().user_transports) transport->maxInitialPeersRange = range;
+
+    std::vector<std::string> peers;
+    for (const std::string& p : net.initial_peers) peers.push_back(resolve_peer(p));
+    if (!net.multicast) {
+        // A unicast metatraffic locator with no multicast one is Fast DDS's "no multicast" switch;
+        // port 0 lets it pick the well-known port of its participant id.
+        builtin.metatrafficMulticastLocatorList.clear();
+        builtin.metatrafficUnicastLocatorList.clear();
+        builtin.metatrafficUnicastLocatorList.push_back(udp_locator("0.0.0.0", 0));
+        if (peers.empty()) peers.push_back("127.0.0.1");
+        builtin.initialPeersList.clear();
+    } else if (!peers.empty()) {
+        // Peers replace Fast DDS's default initial peer, the multicast group: keep it alongside.
+        builtin.initialPeersList.clear();
+        const std::uint32_t port = qos.wire_protocol().port.getMulticastPort(static_cast<std::uint32_t>(domain_id));
+        builtin.initialPeersList.push_back(udp_locator("239.255.0.1", port));
+    }
+    for (const std::string& p : peers) builtin.initialPeersList.push_back(udp_locator(p, 0));
+}
+
+}  // namespace
+
+// ---- the participant ----
+
+ParticipantCore::ParticipantCore(const TransportConfig& config) : domain_id_(config.domain_id) {
+    auto* factory = dds::DomainParticipantFactory::get_instance();
+    // The library defaults, not the factory's current defaults, which an XML file loaded for
+    // another participant of this process may have changed.
+    dds::DomainParticipantQos qos;
+    if (!config.vendor_xml_file.empty()) {
+        const std::string& file = config.vendor_xml_file;
+        if (factory->load_XML_profiles_file(file) != ReturnCode::RETCODE_OK) {
+            fail("vendor XML '" + file + "'", "not a valid Fast DDS profiles file (Fast DDS's log above says why)");
+        }
+        xml_ = scan_xml_defaults(file);
+        if (!xml_.participant.empty()) {
+            check(factory->get_participant_qos_from_profile(xml_.participant, qos),
+                  "participant profile '" + xml_.participant + "' of vendor XML '" + file + "'");
+        }
+    }
+    qos.name(config.participant_name);
+    apply_network(config.network, config.domain_id, qos);
+    participant_.reset(check_created(
+        factory->create_participant(static_cast<dds::DomainId_t>(config.domain_id), qos, nullptr,
+                                    dds::StatusMask::none()),
+        "participant on domain " + std::to_string(config.domain_id)));
+}
+
+dds::Topic& ParticipantCore::topic(const std::string& name, MessageKind kind) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    const auto it = topics_.find(name);
+    if (it != topics_.end()) {
+        if (it->second.first != kind) {
+            fail("topic '" + name + "'", "already used with type " + std::string(type_name(it->second.first)) +
+                                             " in this participant, not " + std::string(type_name(kind)));
+        }
+        return *it->second.second;
+    }
+    const auto index = static_cast<std::size_t>(kind);
+    if (!registered_[index]) {
+        register_wire_type(*participant_, kind);
+        registered_[index] = true;
+    }
+    dds::Topic* created = participant_->create_topic(name, std::string(type_name(kind)), dds::TOPIC_QOS_DEFAULT);
+    TopicHandle topic(check_created(created, "topic '" + name + "'"), TopicDeleter{participant_.get()});
+    dds::Topic& ref = *topic;
+    topics_.emplace(name, std::make_pair(kind, std::move(topic)));
+    return ref;
+}
+
+namespace {
+
+class FastParticipant final : public ParticipantBackend {
+public:
+    explicit FastParticipant(const TransportConfig& config) : core_(std::make_shared<ParticipantCore>(config)) {}
+
+    const char* vendor() const noexcept override { return vendor_name; }
+
+    std::unique_ptr<WriterBackend> create_writer(const EndpointSpec& spec, EndpointState& state) override {
+        return make_writer(core_, spec, state);
+    }
+
+    std::unique_ptr<ReaderBackend> create_reader(const EndpointSpec& spec, EndpointState& state) override {
+        return make_reader(core_, spec, state);
+    }
+
+private:
+    std::shared_ptr<ParticipantCore> core_;
+};
+
+}  // namespace
+
+std::unique_ptr<ParticipantBackend> create_participant(const TransportConfig& config) {
+    return std::make_unique<FastParticipant>(config);
+}
+
+}  // namespace i2a::mw::fastdds
