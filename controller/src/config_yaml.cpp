@@ -1,0 +1,134 @@
+// The one YAML parser of the controller: the `controller:` section.
+#include <filesystem>
+#include <limits>
+
+#include "i2a/controller/config.hpp"
+#include "i2a/core/error.hpp"
+#include "yaml_node.hpp"
+
+namespace i2a::controller {
+
+namespace {
+
+int as_size(const yaml::Node& n, int max) { return static_cast<int>(n.as_int(0, max)); }
+
+// Re-throws a ConfigError raised by HyperParams::validate (which knows only the field) at the YAML node
+// that set the field, or at the section when the value came from the preset.
+void validate_at(const yaml::Node& c, const HyperParams& hp) {
+    try {
+        hp.validate();
+    } catch (const ConfigError& e) {
+        const std::string& key = e.key();
+        const std::string message = std::string(e.what()).substr(key.size() + 4);  // drop "'key': "
+        yaml::Node at = c["sizes"][key];
+        if (key == "obs_dim") at = c["observation"]["dim"];
+        if (key == "discrete_actions") at = c["actions"]["discrete"];
+        if (key == "continuous_actions") at = c["actions"]["continuous"];
+        if (key.rfind("image", 0) == 0) at = c["observation"]["image"];
+        if (key.rfind("image.", 0) == 0 && at.defined()) at = at[key == "image.depth" ? "depth" : key.substr(6)];
+        (at.defined() ? at : c).fail(key + " " + message);
+    }
+}
+
+ControllerConfig parse(const yaml::Node& root, const std::filesystem::path& base_dir) {
+    root.expect_map();
+    const yaml::Node c = root["controller"];
+    if (!c.defined()) c.fail("missing section");
+    c.expect_keys({"preset", "sizes", "observation", "actions", "weights", "init_seed", "precision", "temperature",
+                   "stop_threshold", "strict", "greedy", "noop_action", "value", "seed", "simd"});
+    ControllerConfig cfg;
+    if (c["preset"].defined()) {
+        cfg.preset = c["preset"].as_string();
+        try {
+            cfg.hparams = hparams_preset(cfg.preset);
+        } catch (const ConfigError& e) {
+            c["preset"].fail(e.what());
+        }
+    }
+    HyperParams& hp = cfg.hparams;
+    if (const auto s = c["sizes"]; s.defined()) {
+        s.expect_keys({"deter", "hidden", "units", "stoch", "classes", "blocks", "unimix", "enc_layers",
+                       "actor_layers", "value_layers", "stop_layers", "value_bins", "embed_dim"});
+        struct Field {
+            const char* key;
+            int* value;
+        };
+        for (const Field& f : {Field{"deter", &hp.deter}, Field{"hidden", &hp.hidden}, Field{"units", &hp.units},
+                               Field{"stoch", &hp.stoch}, Field{"classes", &hp.classes}, Field{"blocks", &hp.blocks},
+                               Field{"enc_layers", &hp.enc_layers}, Field{"actor_layers", &hp.actor_layers},
+                               Field{"value_layers", &hp.value_layers}, Field{"stop_layers", &hp.stop_layers},
+                               Field{"value_bins", &hp.value_bins}, Field{"embed_dim", &hp.embed_dim}}) {
+            if (s[f.key].defined()) *f.value = as_size(s[f.key], 1 << 20);
+        }
+        if (s["unimix"].defined()) hp.unimix = static_cast<float>(s["unimix"].as_double());
+        cfg.preset = "custom";
+    }
+    const auto obs = c["observation"];
+    if (!obs.defined()) c.fail("missing 'observation' (dim and/or image)");
+    obs.expect_keys({"dim", "image"});
+    if (obs["dim"].defined()) hp.obs_dim = as_size(obs["dim"], 1 << 20);
+    if (const auto img = obs["image"]; img.defined()) {
+        img.expect_keys({"width", "height", "channels", "depth"});
+        for (const char* k : {"width", "height", "channels"}) {
+            if (!img[k].defined()) img.fail(std::string("missing '") + k + "'");
+        }
+        hp.image_width = as_size(img["width"], 1024);
+        hp.image_height = as_size(img["height"], 1024);
+        hp.image_channels = as_size(img["channels"], 4);
+        hp.cnn_depth = img["depth"].defined() ? as_size(img["depth"], 256) : 16;
+    }
+    const auto act = c["actions"];
+    if (!act.defined()) c.fail("missing 'actions' (discrete and/or continuous)");
+    act.expect_keys({"discrete", "continuous"});
+    if (act["discrete"].defined()) hp.discrete_actions = as_size(act["discrete"], 65536);
+    if (act["continuous"].defined()) hp.continuous_actions = as_size(act["continuous"], 64);
+    validate_at(c, hp);
+
+    if (const auto w = c["weights"]; w.defined()) {
+        std::filesystem::path p = w.as_string();
+        if (p.is_relative()) p = base_dir / p;
+        cfg.weights_path = p.lexically_normal().string();
+        if (!std::filesystem::exists(cfg.weights_path)) w.fail("weights file '" + cfg.weights_path + "' does not exist");
+    }
+    if (c["init_seed"].defined()) cfg.init_seed = static_cast<std::uint64_t>(c["init_seed"].as_int(0, std::numeric_limits<std::int64_t>::max()));
+    if (c["precision"].defined()) {
+        cfg.model.precision = static_cast<Precision>(c["precision"].as_choice({"fp32", "bf16", "int8"}));
+    }
+    if (c["simd"].defined()) cfg.model.allow_simd = c["simd"].as_bool();
+    ControllerOptions& o = cfg.options;
+    if (const auto t = c["temperature"]; t.defined()) {
+        o.temperature = static_cast<float>(t.as_double());
+        if (!(o.temperature > 0.0f) || !std::isfinite(o.temperature)) t.fail("must be a positive number");
+    }
+    if (const auto t = c["stop_threshold"]; t.defined()) {
+        o.stop_threshold = static_cast<float>(t.as_double());
+        if (!(o.stop_threshold > 0.0f && o.stop_threshold <= 1.0f)) t.fail("must be in (0, 1]");
+    }
+    if (c["strict"].defined()) o.strict = c["strict"].as_bool();
+    if (c["greedy"].defined()) o.greedy = c["greedy"].as_bool();
+    if (c["value"].defined()) o.compute_value = c["value"].as_bool();
+    if (c["seed"].defined()) o.seed = static_cast<std::uint64_t>(c["seed"].as_int(0, std::numeric_limits<std::int64_t>::max()));
+    if (const auto n = c["noop_action"]; n.defined()) {
+        if (hp.discrete_actions == 0) n.fail("the model has no discrete actions");
+        o.noop_action = static_cast<std::int32_t>(n.as_int(0, hp.discrete_actions - 1));
+    }
+    return cfg;
+}
+
+}  // namespace
+
+ControllerConfig load_controller_config(const std::string& path) {
+    return parse(yaml::Node::load_file(path), std::filesystem::path(path).parent_path());
+}
+
+ControllerConfig parse_controller_config(const std::string& text, const std::string& name) {
+    return parse(yaml::Node::load_string(text, name), std::filesystem::current_path());
+}
+
+std::shared_ptr<const Model> load_model(const ControllerConfig& config) {
+    const Weights w = config.weights_path.empty() ? Weights::random(config.hparams, config.init_seed)
+                                                  : Weights::load(config.weights_path, config.hparams);
+    return Model::create(config.hparams, w, config.model);
+}
+
+}  // namespace i2a::controller

@@ -1,0 +1,524 @@
+// One batched control step: every layer runs once over all agents, so each weight is read once per step.
+// Equations: controller/README.md. Nothing here allocates after the constructor.
+#include "i2a/controller/controller.hpp"
+
+#include <Eigen/Core>
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <limits>
+
+#include "i2a/core/error.hpp"
+#include "model_impl.hpp"
+#include "rng.hpp"
+
+namespace i2a::controller {
+
+using detail::AlignedVector;
+
+const char* to_string(StepStatus status) noexcept {
+    switch (status) {
+    case StepStatus::ok: return "ok";
+    case StepStatus::wrong_agent_count: return "the number of agents in the step differs from the controller's";
+    case StepStatus::observation_size: return "observation has the wrong number of features";
+    case StepStatus::observation_not_finite: return "observation holds NaN or infinity";
+    case StepStatus::image_missing: return "the model needs an image and the observation has none";
+    case StepStatus::image_shape: return "image width, height or channels differ from the model's";
+    case StepStatus::embedding_size: return "instruction embedding size differs from the model's embed_dim";
+    case StepStatus::embedding_not_finite: return "instruction embedding holds NaN or infinity";
+    }
+    return "unknown status";
+}
+
+namespace {
+
+struct Track {
+    std::uint64_t id = 0;
+    bool have = false;       // an instruction id has been seen since reset
+    bool completed = false;  // its stop head fired
+};
+
+void norm_silu(float* y, int n, const float* scale) {
+    Eigen::Map<Eigen::ArrayXf> v(y, n);
+    const Eigen::Map<const Eigen::ArrayXf> s(scale, n);
+    const float inv = 1.0f / std::sqrt(v.square().mean() + detail::kNormEps);
+    v = v * inv * s;
+    v = v / (1.0f + (-v).exp());
+}
+
+float sigmoid(float x) { return 1.0f / (1.0f + std::exp(-x)); }
+
+// In-place softmax of n logits (scaled by 1/temperature).
+void softmax(float* p, int n, float inv_temperature) {
+    Eigen::Map<Eigen::ArrayXf> v(p, n);
+    const float m = v.maxCoeff();
+    v = ((v - m) * inv_temperature).exp();
+    v /= v.sum();
+}
+
+int sample(const float* probs, int n, float u) {
+    float c = 0.0f;
+    for (int i = 0; i < n; ++i) {
+        c += probs[i];
+        if (u < c) return i;
+    }
+    return n - 1;  // u beyond the rounded total
+}
+
+int argmax(const float* v, int n) { return static_cast<int>(std::max_element(v, v + n) - v); }
+
+bool all_finite(const float* v, std::size_t n) {
+    for (std::size_t i = 0; i < n; ++i) {
+        if (!std::isfinite(v[i])) return false;
+    }
+    return true;
+}
+
+}  // namespace
+
+struct Controller::Workspace {
+    std::size_t n = 0;
+    // Latent state per agent.
+    AlignedVector<float> h, z, a_prev, e_prev;
+    std::vector<detail::Rng> rng;
+    std::vector<Track> track;
+    // Per-step flags.
+    std::vector<std::uint8_t> valid, in_force, fresh;
+    // Scratch.
+    AlignedVector<std::uint32_t> words;
+    AlignedVector<float> xscale;
+    std::size_t words_stride = 0;
+    AlignedVector<float> e_in, ehat, x_sym, enc_a, enc_b, core_x, block_in, u, gates, h_new, post_in, post_h, logits,
+        feat, actor_a, actor_b, stop_a, stop_b, value_a, value_b, actor_out, stop_out, value_out;
+    AlignedVector<float> fmap_a, fmap_b, im2col;
+
+    template <class T>
+    static void size(AlignedVector<T>& v, std::size_t n) {
+        v.assign(n, T{});
+    }
+};
+
+Controller::Controller(std::shared_ptr<const Model> model, const ControllerOptions& options, std::size_t agents)
+    : model_(std::move(model)), options_(options), ws_(std::make_unique<Workspace>()) {
+    if (!model_) throw ConfigError("", 0, "controller", "no model");
+    if (agents == 0 || agents > 4096) throw ConfigError("", 0, "agents", "must be in [1, 4096]");
+    if (!(options.temperature > 0.0f) || !std::isfinite(options.temperature)) {
+        throw ConfigError("", 0, "temperature", "must be a positive number");
+    }
+    if (!(options.stop_threshold > 0.0f && options.stop_threshold <= 1.0f)) {
+        throw ConfigError("", 0, "stop_threshold", "must be in (0, 1]");
+    }
+    const HyperParams& hp = model_->hparams();
+    if (hp.discrete_actions > 0 && (options.noop_action < 0 || options.noop_action >= hp.discrete_actions)) {
+        throw ConfigError("", 0, "noop_action", "must be a discrete action index in [0, " +
+                                                    std::to_string(hp.discrete_actions) + ")");
+    }
+    const auto& m = model_->impl();
+    Workspace& w = *ws_;
+    const std::size_t n = agents;
+    w.n = n;
+    const std::size_t D = hp.deter, H = hp.hidden, U = hp.units, G = hp.blocks, T = hp.token_dim();
+    Workspace::size(w.h, n * D);
+    Workspace::size(w.z, n * hp.latent_dim());
+    Workspace::size(w.a_prev, n * hp.action_input_dim());
+    Workspace::size(w.e_prev, n * H);
+    w.rng.resize(n);
+    for (std::size_t i = 0; i < n; ++i) {
+        std::uint64_t s = options.seed ^ (0x632be59bd9b4e019ULL * (i + 1));
+        w.rng[i].reseed(detail::splitmix64(s));
+    }
+    w.track.assign(n, Track{});
+    w.valid.assign(n, 0);
+    w.in_force.assign(n, 0);
+    w.fresh.assign(n, 0);
+    w.words_stride = static_cast<std::size_t>(m.max_ksteps);
+    std::size_t pixels = 0;
+    for (const auto& c : m.cnn) pixels = std::max(pixels, static_cast<std::size_t>(c.out_width()) * c.out_height());
+    Workspace::size(w.words, std::max(n * w.words_stride, n * m.max_conv_words));
+    Workspace::size(w.xscale, n * std::max<std::size_t>(1, pixels));
+    Workspace::size(w.e_in, n * hp.embed_dim);
+    Workspace::size(w.ehat, n * H);
+    Workspace::size(w.x_sym, n * std::max(hp.obs_dim, 1));
+    Workspace::size(w.enc_a, n * U);
+    Workspace::size(w.enc_b, n * U);
+    Workspace::size(w.core_x, n * 4 * H);
+    Workspace::size(w.block_in, n * (D + G * 4 * H));
+    Workspace::size(w.u, n * D);
+    Workspace::size(w.gates, n * 3 * D);
+    Workspace::size(w.h_new, n * D);
+    Workspace::size(w.post_in, n * (D + T + H));
+    Workspace::size(w.post_h, n * H);
+    Workspace::size(w.logits, n * hp.latent_dim());
+    Workspace::size(w.feat, n * hp.feature_dim());
+    for (auto* v : {&w.actor_a, &w.actor_b, &w.stop_a, &w.stop_b, &w.value_a, &w.value_b}) Workspace::size(*v, n * U);
+    Workspace::size(w.actor_out, n * hp.actor_out_dim());
+    Workspace::size(w.stop_out, n);
+    Workspace::size(w.value_out, n * hp.value_bins);
+    Workspace::size(w.fmap_a, n * m.max_fmap);
+    Workspace::size(w.fmap_b, n * m.max_fmap);
+    Workspace::size(w.im2col, n * m.max_conv_cols);
+}
+
+Controller::~Controller() = default;
+
+std::size_t Controller::agents() const noexcept { return ws_->n; }
+
+const float* Controller::deter_state(std::size_t agent) const noexcept {
+    return agent < ws_->n ? ws_->h.data() + agent * model_->hparams().deter : nullptr;
+}
+
+void Controller::reset(std::size_t agent) noexcept {
+    Workspace& w = *ws_;
+    if (agent >= w.n) return;
+    const HyperParams& hp = model_->hparams();
+    auto zero = [agent](AlignedVector<float>& v, std::size_t width) {
+        std::fill_n(v.begin() + static_cast<std::ptrdiff_t>(agent * width), width, 0.0f);
+    };
+    zero(w.h, hp.deter);
+    zero(w.z, hp.latent_dim());
+    zero(w.a_prev, hp.action_input_dim());
+    zero(w.e_prev, hp.hidden);
+    w.track[agent] = Track{};
+}
+
+void Controller::reset_all() noexcept {
+    for (std::size_t i = 0; i < ws_->n; ++i) reset(i);
+}
+
+StepResult Controller::step(const Observation& observation, const Setpoint& setpoint) noexcept {
+    StepResult r;
+    if (ws_->n != 1) {
+        r.status = StepStatus::wrong_agent_count;
+        return r;
+    }
+    (void)step_batch(&observation, &setpoint, &r, 1);
+    return r;
+}
+
+namespace {
+
+// The pieces of one step, over all agents of a workspace.
+class Pass {
+public:
+    Pass(const Model::Impl& m, Controller::Workspace& w, const ControllerOptions& o)
+        : m_(m), hp_(m.hp), w_(w), o_(o), n_(static_cast<int>(w.n)) {}
+
+    void dense(const detail::DenseLayer& l, const float* x, std::size_t xs, float* y, std::size_t ys) {
+        prepare(l, x, xs);
+        multiply(l, y, ys);
+    }
+    void prepare(const detail::DenseLayer& l, const float* x, std::size_t xs) {
+        l.matrix.prepare(x, xs, n_, w_.words.data(), w_.words_stride, w_.xscale.data());
+    }
+    // Multiplies the prepared input (which must have l's width and precision) and applies norm + SiLU.
+    void multiply(const detail::DenseLayer& l, float* y, std::size_t ys) {
+        l.matrix.multiply(w_.words.data(), w_.words_stride, w_.xscale.data(), n_, y, ys);
+        if (l.norm()) {
+            for (int b = 0; b < n_; ++b) norm_silu(y + b * ys, l.matrix.rows(), l.norm_scale.data());
+        }
+    }
+
+    void block(const detail::BlockLayer& l, const float* x, std::size_t xs, float* y, std::size_t ys) {
+        for (std::size_t g = 0; g < l.blocks.size(); ++g) {
+            const auto& mat = l.blocks[g];
+            mat.prepare(x + g * l.in_per_block, xs, n_, w_.words.data(), w_.words_stride, w_.xscale.data());
+            mat.multiply(w_.words.data(), w_.words_stride, w_.xscale.data(), n_, y + g * l.out_per_block, ys);
+        }
+        if (!l.norm_scale.empty()) {
+            const int out = static_cast<int>(l.blocks.size()) * l.out_per_block;
+            for (int b = 0; b < n_; ++b) norm_silu(y + b * ys, out, l.norm_scale.data());
+        }
+    }
+
+    // h_t = f(h_{t-1}, z_{t-1}, a_{t-1}, ê_{t-1}): DreamerV3's block GRU with a fourth input branch.
+    void core() {
+        const std::size_t D = hp_.deter, H = hp_.hidden, G = hp_.blocks, Dg = D / G, in_g = Dg + 4 * H;
+        dense(m_.dynin[0], w_.h.data(), D, w_.core_x.data(), 4 * H);
+        dense(m_.dynin[1], w_.z.data(), hp_.latent_dim(), w_.core_x.data() + H, 4 * H);
+        dense(m_.dynin[2], w_.a_prev.data(), hp_.action_input_dim(), w_.core_x.data() + 2 * H, 4 * H);
+        dense(m_.dynin[3], w_.e_prev.data(), H, w_.core_x.data() + 3 * H, 4 * H);
+        for (int b = 0; b < n_; ++b) {
+            for (std::size_t g = 0; g < G; ++g) {
+                float* dst = w_.block_in.data() + b * G * in_g + g * in_g;
+                std::memcpy(dst, w_.h.data() + b * D + g * Dg, Dg * sizeof(float));
+                std::memcpy(dst + Dg, w_.core_x.data() + b * 4 * H, 4 * H * sizeof(float));
+            }
+        }
+        block(m_.dynhid, w_.block_in.data(), G * in_g, w_.u.data(), D);
+        block(m_.dyngru, w_.u.data(), D, w_.gates.data(), 3 * D);
+        for (int b = 0; b < n_; ++b) {
+            const float* gates = w_.gates.data() + b * 3 * D;
+            const float* h = w_.h.data() + b * D;
+            float* out = w_.h_new.data() + b * D;
+            for (std::size_t g = 0; g < G; ++g) {
+                const float* gg = gates + g * 3 * Dg;
+                for (std::size_t j = 0; j < Dg; ++j) {
+                    const float reset = sigmoid(gg[j]);
+                    const float cand = std::tanh(reset * gg[Dg + j]);
+                    const float update = sigmoid(gg[2 * Dg + j] - 1.0f);
+                    out[g * Dg + j] = update * cand + (1.0f - update) * h[g * Dg + j];
+                }
+            }
+        }
+    }
+
+    // Encoder tokens into post_in[:, D : D + T].
+    void encode(const Observation* obs) {
+        const std::size_t D = hp_.deter, H = hp_.hidden, T = hp_.token_dim(), pin = D + T + H;
+        if (hp_.obs_dim > 0) {
+            const std::size_t od = hp_.obs_dim;
+            for (int b = 0; b < n_; ++b) {
+                float* dst = w_.x_sym.data() + b * od;
+                if (!w_.valid[b]) {
+                    std::fill_n(dst, od, 0.0f);
+                    continue;
+                }
+                for (std::size_t i = 0; i < od; ++i) {
+                    const float v = obs[b].features[i];
+                    dst[i] = std::copysign(std::log1p(std::fabs(v)), v);
+                }
+            }
+            const float* x = w_.x_sym.data();
+            std::size_t xs = od;
+            for (std::size_t i = 0; i < m_.enc.size(); ++i) {
+                const bool last = i + 1 == m_.enc.size();
+                float* y = last ? w_.post_in.data() + D : (i % 2 ? w_.enc_b.data() : w_.enc_a.data());
+                dense(m_.enc[i], x, xs, y, last ? pin : hp_.units);
+                x = y;
+                xs = last ? pin : hp_.units;
+            }
+        }
+        if (hp_.has_image()) cnn(obs, w_.post_in.data() + D + (hp_.obs_dim > 0 ? hp_.units : 0), pin);
+    }
+
+    void cnn(const Observation* obs, float* out, std::size_t out_stride) {
+        const std::size_t in_pixels = static_cast<std::size_t>(hp_.image_width) * hp_.image_height;
+        const std::size_t in_size = in_pixels * hp_.image_channels;
+        float* in = w_.fmap_a.data();
+        float* nxt = w_.fmap_b.data();
+        for (int b = 0; b < n_; ++b) {
+            float* dst = in + b * m_.max_fmap;
+            if (!w_.valid[b]) {
+                std::fill_n(dst, in_size, 0.0f);
+                continue;
+            }
+            for (std::size_t i = 0; i < in_size; ++i) dst[i] = obs[b].image.data[i] * (1.0f / 255.0f) - 0.5f;
+        }
+        for (const auto& c : m_.cnn) {
+            const int ow = c.out_width(), oh = c.out_height(), ci = c.in_channels, kc = ci * 16;
+            const std::size_t pixels = static_cast<std::size_t>(ow) * oh;
+            for (int b = 0; b < n_; ++b) {
+                const float* src = in + b * m_.max_fmap;
+                float* cols = w_.im2col.data() + b * pixels * kc;
+                for (int oy = 0; oy < oh; ++oy) {
+                    for (int ox = 0; ox < ow; ++ox) {
+                        float* col = cols + (static_cast<std::size_t>(oy) * ow + ox) * kc;
+                        for (int ky = 0; ky < 4; ++ky) {
+                            const int iy = 2 * oy - 1 + ky;
+                            for (int kx = 0; kx < 4; ++kx) {
+                                const int ix = 2 * ox - 1 + kx;
+                                const bool inside = iy >= 0 && iy < c.in_height && ix >= 0 && ix < c.in_width;
+                                const float* px = src + (static_cast<std::size_t>(iy) * c.in_width + ix) * ci;
+                                for (int ch = 0; ch < ci; ++ch) col[ch * 16 + ky * 4 + kx] = inside ? px[ch] : 0.0f;
+                            }
+                        }
+                    }
+                }
+            }
+            // Every agent's pixels form one batch; feature maps stay per agent, HWC.
+            const std::size_t ks = c.matrix.ksteps();
+            for (int b = 0; b < n_; ++b) {
+                const int rows = static_cast<int>(pixels);
+                std::uint32_t* wd = w_.words.data() + b * pixels * ks;
+                float* sc = w_.xscale.data() + b * pixels;
+                c.matrix.prepare(w_.im2col.data() + b * pixels * kc, kc, rows, wd, ks, sc);
+                float* y = nxt + b * m_.max_fmap;
+                c.matrix.multiply(wd, ks, sc, rows, y, c.out_channels);
+                for (std::size_t p = 0; p < pixels; ++p) {
+                    norm_silu(y + p * c.out_channels, c.out_channels, c.norm_scale.data());
+                }
+            }
+            std::swap(in, nxt);
+        }
+        const std::size_t flat = static_cast<std::size_t>(hp_.cnn_out_dim());
+        for (int b = 0; b < n_; ++b) std::memcpy(out + b * out_stride, in + b * m_.max_fmap, flat * sizeof(float));
+    }
+
+    // q(z_t | h_t, o_t, e_t), then z_t sampled (or its mode) into feat[:, D : D + S*C].
+    void posterior() {
+        const std::size_t D = hp_.deter, H = hp_.hidden, T = hp_.token_dim(), pin = D + T + H, F = hp_.feature_dim();
+        const int S = hp_.stoch, C = hp_.classes, SC = S * C;
+        for (int b = 0; b < n_; ++b) {
+            std::memcpy(w_.post_in.data() + b * pin, w_.h_new.data() + b * D, D * sizeof(float));
+            std::memcpy(w_.post_in.data() + b * pin + D + T, w_.ehat.data() + b * H, H * sizeof(float));
+            std::memcpy(w_.feat.data() + b * F, w_.h_new.data() + b * D, D * sizeof(float));
+            std::memcpy(w_.feat.data() + b * F + D + SC, w_.ehat.data() + b * H, H * sizeof(float));
+        }
+        dense(m_.post0, w_.post_in.data(), pin, w_.post_h.data(), H);
+        dense(m_.post_out, w_.post_h.data(), H, w_.logits.data(), SC);
+        const float mix = hp_.unimix / static_cast<float>(C);
+        for (int b = 0; b < n_; ++b) {
+            float* z = w_.feat.data() + b * F + D;
+            std::fill_n(z, SC, 0.0f);
+            for (int s = 0; s < S; ++s) {
+                float* p = w_.logits.data() + b * SC + s * C;
+                softmax(p, C, 1.0f);
+                for (int c = 0; c < C; ++c) p[c] = (1.0f - hp_.unimix) * p[c] + mix;
+                int k = 0;
+                if (o_.greedy) k = argmax(p, C);
+                else if (w_.valid[b]) k = sample(p, C, w_.rng[b].uniform());
+                z[s * C + k] = 1.0f;
+            }
+        }
+    }
+
+    // Actor, stop and (optionally) value heads on feat = (h_t, z_t, ê_t).
+    void heads(bool with_value) {
+        const std::size_t F = hp_.feature_dim(), U = hp_.units;
+        prepare(m_.actor[0], w_.feat.data(), F);
+        multiply(m_.actor[0], w_.actor_a.data(), U);
+        multiply(m_.stop[0], w_.stop_a.data(), U);
+        if (with_value) multiply(m_.value[0], w_.value_a.data(), U);
+        auto mlp = [&](const std::vector<detail::DenseLayer>& layers, const detail::DenseLayer& out, float* a, float* b,
+                       float* y, std::size_t ys) {
+            for (std::size_t i = 1; i < layers.size(); ++i) {
+                dense(layers[i], a, U, b, U);
+                std::swap(a, b);
+            }
+            dense(out, a, U, y, ys);
+        };
+        mlp(m_.actor, m_.actor_out, w_.actor_a.data(), w_.actor_b.data(), w_.actor_out.data(), hp_.actor_out_dim());
+        mlp(m_.stop, m_.stop_out, w_.stop_a.data(), w_.stop_b.data(), w_.stop_out.data(), 1);
+        if (with_value) {
+            mlp(m_.value, m_.value_out, w_.value_a.data(), w_.value_b.data(), w_.value_out.data(), hp_.value_bins);
+        }
+    }
+
+    // The action of agent b from its actor output.
+    void act(int b, Action& a) {
+        const int Ad = hp_.discrete_actions, Ac = hp_.continuous_actions;
+        float* out = w_.actor_out.data() + b * hp_.actor_out_dim();
+        if (Ad > 0) {
+            if (o_.greedy) {
+                a.discrete = argmax(out, Ad);
+            } else {
+                softmax(out, Ad, 1.0f / o_.temperature);
+                a.discrete = sample(out, Ad, w_.rng[b].uniform());
+            }
+        }
+        a.continuous_size = static_cast<std::uint32_t>(Ac);
+        for (int i = 0; i < Ac; ++i) {
+            const float mean = std::tanh(out[Ad + i]);
+            const float std = 0.9f * sigmoid(out[Ad + Ac + i] + 2.0f) + 0.1f;
+            float v = mean;
+            if (!o_.greedy) v = mean + std * static_cast<float>(w_.rng[b].normal());
+            a.continuous[i] = std::clamp(v, -1.0f, 1.0f);
+        }
+    }
+
+    float value(int b) {
+        const int n = hp_.value_bins;
+        float* p = w_.value_out.data() + b * n;
+        softmax(p, n, 1.0f);
+        double e = 0.0;
+        for (int i = 0; i < n; ++i) e += p[i] * (-20.0 + 40.0 * i / (n - 1));
+        return static_cast<float>(std::copysign(std::expm1(std::fabs(e)), e));
+    }
+
+private:
+    const Model::Impl& m_;
+    const HyperParams& hp_;
+    Controller::Workspace& w_;
+    const ControllerOptions& o_;
+    int n_;
+};
+
+StepStatus validate(const HyperParams& hp, const Observation& o, const Setpoint& sp) {
+    if (hp.obs_dim > 0) {
+        if (o.features == nullptr || o.size != static_cast<std::size_t>(hp.obs_dim)) return StepStatus::observation_size;
+        if (!all_finite(o.features, o.size)) return StepStatus::observation_not_finite;
+    }
+    if (hp.has_image()) {
+        if (o.image.data == nullptr) return StepStatus::image_missing;
+        if (o.image.width != hp.image_width || o.image.height != hp.image_height ||
+            o.image.channels != hp.image_channels) {
+            return StepStatus::image_shape;
+        }
+    }
+    if (sp.active) {
+        if (sp.dim != static_cast<std::uint32_t>(hp.embed_dim)) return StepStatus::embedding_size;
+        if (!all_finite(sp.embedding.data(), sp.dim)) return StepStatus::embedding_not_finite;
+    }
+    return StepStatus::ok;
+}
+
+}  // namespace
+
+StepStatus Controller::step_batch(const Observation* observations, const Setpoint* setpoints, StepResult* results,
+                                  std::size_t count) noexcept {
+    Workspace& w = *ws_;
+    if (count != w.n || observations == nullptr || setpoints == nullptr || results == nullptr) {
+        return StepStatus::wrong_agent_count;
+    }
+    const Model::Impl& m = model_->impl();
+    const HyperParams& hp = m.hp;
+    const std::size_t E = hp.embed_dim, H = hp.hidden, D = hp.deter, SC = hp.latent_dim(), F = hp.feature_dim();
+    StepStatus first = StepStatus::ok;
+    for (std::size_t b = 0; b < w.n; ++b) {
+        results[b] = StepResult{};
+        const StepStatus s = validate(hp, observations[b], setpoints[b]);
+        results[b].status = s;
+        w.valid[b] = s == StepStatus::ok;
+        if (s != StepStatus::ok && first == StepStatus::ok) first = s;
+        const Setpoint& sp = setpoints[b];
+        const Track& t = w.track[b];
+        w.fresh[b] = w.valid[b] && sp.active && (!t.have || t.id != sp.instruction_id);
+        w.in_force[b] = w.valid[b] && sp.active && (w.fresh[b] || !t.completed);
+        const float* e = w.in_force[b] ? sp.embedding.data() : m.null_embedding.data();
+        std::memcpy(w.e_in.data() + b * E, e, E * sizeof(float));
+    }
+
+    Pass pass(m, w, options_);
+    pass.dense(m.lang_proj, w.e_in.data(), E, w.ehat.data(), H);
+    pass.core();
+    pass.encode(observations);
+    pass.posterior();
+    pass.heads(options_.compute_value);
+
+    const int Ad = hp.discrete_actions, A = hp.action_input_dim();
+    for (std::size_t b = 0; b < w.n; ++b) {
+        if (!w.valid[b]) continue;
+        StepResult& r = results[b];
+        const Setpoint& sp = setpoints[b];
+        Track& t = w.track[b];
+        if (w.fresh[b]) t = Track{sp.instruction_id, true, false};
+        r.instruction_in_force = w.in_force[b];
+        r.instruction_id = w.in_force[b] ? sp.instruction_id : 0;
+        pass.act(static_cast<int>(b), r.action);
+        // Clamped so that the probability stays strictly inside (0, 1) even when the logit saturates.
+        r.p_stop = std::clamp(sigmoid(w.stop_out[b]), std::numeric_limits<float>::min(), 1.0f - 0x1p-24f);
+        if (options_.compute_value) r.value = pass.value(static_cast<int>(b));
+        if (w.in_force[b] && r.p_stop >= options_.stop_threshold) {
+            t.completed = true;
+            r.stopped = true;
+        }
+        if (options_.strict && !w.in_force[b]) {
+            r.noop = true;
+            r.p_stop = 0.0f;
+            r.action = Action{};
+            if (Ad > 0) r.action.discrete = options_.noop_action;
+            r.action.continuous_size = static_cast<std::uint32_t>(hp.continuous_actions);
+        }
+        // Commit the new latent state.
+        std::memcpy(w.h.data() + b * D, w.h_new.data() + b * D, D * sizeof(float));
+        std::memcpy(w.z.data() + b * SC, w.feat.data() + b * F + D, SC * sizeof(float));
+        std::memcpy(w.e_prev.data() + b * H, w.ehat.data() + b * H, H * sizeof(float));
+        float* a = w.a_prev.data() + b * A;
+        std::fill_n(a, A, 0.0f);
+        if (Ad > 0) a[r.action.discrete] = 1.0f;
+        for (int i = 0; i < hp.continuous_actions; ++i) a[Ad + i] = r.action.continuous[i];
+    }
+    return first;
+}
+
+}  // namespace i2a::controller

@@ -1,0 +1,62 @@
+// Matrix-vector kernels behind plain-C interfaces.
+//
+// The AVX-512 kernels live in their own translation units compiled with the matching -m flags; they include
+// nothing but this header and <immintrin.h>, and share no inline function with the rest of the library, so
+// no AVX-512 instruction can leak into code that runs on a processor without it.
+//
+// Packed layout (all precisions): the rows of W are grouped in panels of 16 (the last one zero-padded). A
+// panel is `ksteps` vectors of 64 bytes; vector k holds, for each of the 16 rows, the weights of input
+// columns [k*E, k*E + E) where E is 1 (fp32), 2 (bf16 pairs) or 4 (int8 quads). Activations are therefore
+// `ksteps` 32-bit words per batch item (one fp32, a bf16 pair or an int8 quad), broadcast one word at a time,
+// and every panel's 16 outputs accumulate in one vector register: no horizontal sums.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+
+namespace i2a::controller::detail {
+
+/// Activation words summed into one partial accumulator before it is added to the row total.
+constexpr int kAccumulateBlock = 64;
+
+/// A packed matrix as the kernels see it.
+struct MatView {
+    const std::uint8_t* data;     ///< panels * ksteps * 64 bytes, 64-byte aligned
+    const float* bias;            ///< panels * 16 floats (zero padded)
+    const float* scale;           ///< int8: per-row dequantisation scale, panels * 16 (else null)
+    const std::int32_t* row_sum;  ///< int8: 128 * sum of the row's int8 weights, panels * 16 (else null)
+    int rows;
+    int panels;
+    int ksteps;
+};
+
+/// y[b * ys + r] = sum_k W[r, k] x[b, k] (+ bias[r]) for r < rows, b < batch. `x` holds `xs` words per item,
+/// `xscale` one dequantisation scale per item (int8 only).
+using MatmulFn = void (*)(const MatView& w, const std::uint32_t* x, std::size_t xs, const float* xscale, int batch,
+                          float* y, std::size_t ys);
+
+/// Converts `batch` rows of `cols` floats (stride `in_stride`) into activation words (stride `xs` words,
+/// ksteps = words per row, padding words neutral) and writes one scale per row (int8 only).
+using PrepareFn = void (*)(const float* in, std::size_t in_stride, int cols, int batch, std::uint32_t* x,
+                           std::size_t xs, int ksteps, float* xscale);
+
+void matmul_f32_portable(const MatView&, const std::uint32_t*, std::size_t, const float*, int, float*, std::size_t);
+void matmul_bf16_portable(const MatView&, const std::uint32_t*, std::size_t, const float*, int, float*, std::size_t);
+void matmul_int8_portable(const MatView&, const std::uint32_t*, std::size_t, const float*, int, float*, std::size_t);
+void prepare_f32_portable(const float*, std::size_t, int, int, std::uint32_t*, std::size_t, int, float*);
+void prepare_bf16_portable(const float*, std::size_t, int, int, std::uint32_t*, std::size_t, int, float*);
+void prepare_int8_portable(const float*, std::size_t, int, int, std::uint32_t*, std::size_t, int, float*);
+
+#if defined(I2A_HAVE_AVX512_F32)
+void matmul_f32_avx512(const MatView&, const std::uint32_t*, std::size_t, const float*, int, float*, std::size_t);
+#endif
+#if defined(I2A_HAVE_AVX512_BF16)
+void matmul_bf16_avx512(const MatView&, const std::uint32_t*, std::size_t, const float*, int, float*, std::size_t);
+void prepare_bf16_avx512(const float*, std::size_t, int, int, std::uint32_t*, std::size_t, int, float*);
+#endif
+#if defined(I2A_HAVE_AVX512_INT8)
+void matmul_int8_avx512(const MatView&, const std::uint32_t*, std::size_t, const float*, int, float*, std::size_t);
+void prepare_int8_avx512(const float*, std::size_t, int, int, std::uint32_t*, std::size_t, int, float*);
+#endif
+
+}  // namespace i2a::controller::detail

@@ -1,0 +1,25 @@
+// fp32 weights x fp32 activations, FMA accumulation (compiled with -mavx512f -mavx512bw -mavx512dq
+// -mavx512vl -mfma; called only when the processor has them).
+#include "kernel_avx512_micro.hpp"
+
+namespace i2a::controller::detail {
+namespace {
+
+struct OpF32 {
+    using Acc = __m512;
+    static __m512 add(__m512 a, __m512 b) { return _mm512_add_ps(a, b); }
+    static __m512 zero() { return _mm512_setzero_ps(); }
+    static __m512 dot(__m512 acc, __m512i w, __m512i x) {
+        return _mm512_fmadd_ps(_mm512_castsi512_ps(w), _mm512_castsi512_ps(x), acc);
+    }
+    static __m512 finish(__m512 acc, const MatView&, int, float) { return acc; }
+};
+
+}  // namespace
+
+void matmul_f32_avx512(const MatView& w, const std::uint32_t* x, std::size_t xs, const float* xscale, int batch,
+                       float* y, std::size_t ys) {
+    matmul_driver<OpF32>(w, x, xs, xscale, batch, y, ys);
+}
+
+}  // namespace i2a::controller::detail

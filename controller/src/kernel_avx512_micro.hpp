@@ -1,0 +1,108 @@
+// The AVX-512 register-blocked kernel shared by the per-precision translation units. Each TU defines an Op
+// (how one 64-byte weight vector meets one broadcast activation word, and how the accumulator becomes 16
+// floats) and instantiates matmul_driver<Op>. Everything here has internal linkage: no symbol is shared
+// between TUs compiled with different instruction sets.
+#pragma once
+
+// GCC 12's AVX-512 intrinsics pass an intentionally undefined vector as the unused merge source and then warn
+// about it wherever they are inlined; the value is never read. Only these kernel TUs include this header.
+#pragma GCC diagnostic ignored "-Wuninitialized"
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#include <immintrin.h>
+
+#include "kernel_api.hpp"
+
+namespace i2a::controller::detail {
+namespace {
+
+// P panels (16 rows each) x B batch items of accumulators. Each weight vector is loaded once and used B times;
+// each broadcast activation is used P times.
+template <class Op, int P, int B>
+inline void micro(const MatView& w, int panel0, const std::uint32_t* x, std::size_t xs, const float* xscale,
+                  float* y, std::size_t ys) {
+    typename Op::Acc total[P][B], acc[P][B];
+    for (int p = 0; p < P; ++p)
+        for (int b = 0; b < B; ++b) total[p][b] = Op::zero();
+    const std::size_t pstride = static_cast<std::size_t>(w.ksteps) * 64;
+    const std::uint8_t* base = w.data + static_cast<std::size_t>(panel0) * pstride;
+    // Blocked summation (kAccumulateBlock steps per partial sum) keeps the fp32 rounding error of long rows
+    // within the reference tolerance at the cost of one add per block.
+    for (int k0 = 0; k0 < w.ksteps; k0 += kAccumulateBlock) {
+        const int k1 = k0 + kAccumulateBlock < w.ksteps ? k0 + kAccumulateBlock : w.ksteps;
+        for (int p = 0; p < P; ++p)
+            for (int b = 0; b < B; ++b) acc[p][b] = Op::zero();
+#pragma GCC unroll 2
+        for (int k = k0; k < k1; ++k) {
+            __m512i xv[B];
+            for (int b = 0; b < B; ++b) xv[b] = _mm512_set1_epi32(static_cast<int>(x[b * xs + k]));
+            for (int p = 0; p < P; ++p) {
+                const __m512i wv = _mm512_load_si512(reinterpret_cast<const void*>(base + p * pstride + k * 64));
+                for (int b = 0; b < B; ++b) acc[p][b] = Op::dot(acc[p][b], wv, xv[b]);
+            }
+        }
+        for (int p = 0; p < P; ++p)
+            for (int b = 0; b < B; ++b) total[p][b] = Op::add(total[p][b], acc[p][b]);
+    }
+    for (int p = 0; p < P; ++p) {
+        const int row0 = (panel0 + p) * 16;
+        const int left = w.rows - row0;
+        const __mmask16 mask = left >= 16 ? static_cast<__mmask16>(0xffff) : static_cast<__mmask16>((1u << left) - 1u);
+        const __m512 bias = _mm512_load_ps(w.bias + row0);
+        for (int b = 0; b < B; ++b) {
+            const __m512 v = _mm512_add_ps(Op::finish(total[p][b], w, row0, xscale ? xscale[b] : 1.0f), bias);
+            _mm512_mask_storeu_ps(y + b * ys + row0, mask, v);
+        }
+    }
+}
+
+// Panels [p_begin, p_end) for B items: big register blocks first, then smaller ones for the remainder.
+template <class Op, int B>
+inline void panels_loop(const MatView& w, int p_begin, int p_end, const std::uint32_t* x, std::size_t xs,
+                        const float* xscale, float* y, std::size_t ys) {
+    constexpr int P = B <= 2 ? 8 : (B <= 4 ? 4 : 2);
+    int p = p_begin;
+    for (; p + P <= p_end; p += P) micro<Op, P, B>(w, p, x, xs, xscale, y, ys);
+    if constexpr (P > 4) {
+        for (; p + 4 <= p_end; p += 4) micro<Op, 4, B>(w, p, x, xs, xscale, y, ys);
+    }
+    if constexpr (P > 2) {
+        for (; p + 2 <= p_end; p += 2) micro<Op, 2, B>(w, p, x, xs, xscale, y, ys);
+    }
+    for (; p < p_end; ++p) micro<Op, 1, B>(w, p, x, xs, xscale, y, ys);
+}
+
+template <class Op>
+inline void chunk(const MatView& w, int p_begin, int p_end, const std::uint32_t* x, std::size_t xs,
+                  const float* xscale, int batch, float* y, std::size_t ys) {
+    switch (batch) {
+    case 1: panels_loop<Op, 1>(w, p_begin, p_end, x, xs, xscale, y, ys); break;
+    case 2: panels_loop<Op, 2>(w, p_begin, p_end, x, xs, xscale, y, ys); break;
+    case 3: panels_loop<Op, 3>(w, p_begin, p_end, x, xs, xscale, y, ys); break;
+    case 4: panels_loop<Op, 4>(w, p_begin, p_end, x, xs, xscale, y, ys); break;
+    case 5: panels_loop<Op, 5>(w, p_begin, p_end, x, xs, xscale, y, ys); break;
+    case 6: panels_loop<Op, 6>(w, p_begin, p_end, x, xs, xscale, y, ys); break;
+    case 7: panels_loop<Op, 7>(w, p_begin, p_end, x, xs, xscale, y, ys); break;
+    default: panels_loop<Op, 8>(w, p_begin, p_end, x, xs, xscale, y, ys); break;
+    }
+}
+
+// Up to 8 items: one pass over the weights. More: for each pair of panels (32 rows, small enough to stay in
+// L1/L2) every chunk of 8 items, so the weights still come from memory once.
+template <class Op>
+inline void matmul_driver(const MatView& w, const std::uint32_t* x, std::size_t xs, const float* xscale, int batch,
+                          float* y, std::size_t ys) {
+    if (batch <= 8) {
+        chunk<Op>(w, 0, w.panels, x, xs, xscale, batch, y, ys);
+        return;
+    }
+    for (int p = 0; p < w.panels; p += 2) {
+        const int p_end = p + 2 < w.panels ? p + 2 : w.panels;
+        for (int b = 0; b < batch; b += 8) {
+            const int n = batch - b < 8 ? batch - b : 8;
+            chunk<Op>(w, p, p_end, x + b * xs, xs, xscale ? xscale + b : nullptr, n, y + b * ys, ys);
+        }
+    }
+}
+
+}  // namespace
+}  // namespace i2a::controller::detail

@@ -1,0 +1,238 @@
+// Weight packing, the portable kernels and the run-time choice between them and the AVX-512 ones.
+#include "kernels.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+
+namespace i2a::controller::detail {
+
+const CpuKernels& cpu_kernels() noexcept {
+    static const CpuKernels k = [] {
+        CpuKernels c;
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+        __builtin_cpu_init();
+        const bool base = __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512bw") &&
+                          __builtin_cpu_supports("avx512dq") && __builtin_cpu_supports("avx512vl") &&
+                          __builtin_cpu_supports("fma");
+#if defined(I2A_HAVE_AVX512_F32)
+        c.f32 = base;
+#endif
+#if defined(I2A_HAVE_AVX512_BF16)
+        c.bf16 = base && __builtin_cpu_supports("avx512bf16");
+#endif
+#if defined(I2A_HAVE_AVX512_INT8)
+        c.int8 = base && __builtin_cpu_supports("avx512vnni");
+#endif
+        (void)base;
+#endif
+        return c;
+    }();
+    return k;
+}
+
+std::uint16_t to_bf16(float f) noexcept {
+    std::uint32_t bits;
+    std::memcpy(&bits, &f, 4);
+    if ((bits & 0x7fffffffu) > 0x7f800000u) return static_cast<std::uint16_t>((bits >> 16) | 0x40);
+    bits += 0x7fffu + ((bits >> 16) & 1u);
+    return static_cast<std::uint16_t>(bits >> 16);
+}
+
+float from_bf16(std::uint16_t v) noexcept {
+    const std::uint32_t bits = static_cast<std::uint32_t>(v) << 16;
+    float f;
+    std::memcpy(&f, &bits, 4);
+    return f;
+}
+
+int ksteps_for(Precision precision, int cols) noexcept {
+    switch (precision) {
+    case Precision::fp32: return cols;
+    case Precision::bf16: return (cols + 1) / 2;
+    case Precision::int8: return (cols + 3) / 4;
+    }
+    return cols;
+}
+
+namespace {
+
+template <class Acc, class Dot, class Finish>
+void portable_matmul(const MatView& w, const std::uint32_t* x, std::size_t xs, const float* xscale, int batch,
+                     float* y, std::size_t ys, Dot dot, Finish finish) {
+    for (int p = 0; p < w.panels; ++p) {
+        const std::uint8_t* panel = w.data + static_cast<std::size_t>(p) * w.ksteps * 64;
+        const int row0 = p * 16;
+        const int n = std::min(16, w.rows - row0);
+        for (int b = 0; b < batch; ++b) {
+            Acc acc[16] = {};
+            for (int k0 = 0; k0 < w.ksteps; k0 += kAccumulateBlock) {
+                Acc part[16] = {};
+                for (int k = k0; k < std::min(w.ksteps, k0 + kAccumulateBlock); ++k) dot(part, panel + k * 64, x[b * xs + k]);
+                for (int i = 0; i < 16; ++i) acc[i] += part[i];
+            }
+            for (int i = 0; i < n; ++i) {
+                y[b * ys + row0 + i] = finish(acc[i], row0 + i, xscale ? xscale[b] : 1.0f) + w.bias[row0 + i];
+            }
+        }
+    }
+}
+
+}  // namespace
+
+void matmul_f32_portable(const MatView& w, const std::uint32_t* x, std::size_t xs, const float* xscale, int batch,
+                         float* y, std::size_t ys) {
+    portable_matmul<float>(
+        w, x, xs, xscale, batch, y, ys,
+        [](float* acc, const std::uint8_t* wk, std::uint32_t word) {
+            float xv;
+            std::memcpy(&xv, &word, 4);
+            float wv[16];
+            std::memcpy(wv, wk, 64);
+            for (int i = 0; i < 16; ++i) acc[i] += wv[i] * xv;
+        },
+        [](float acc, int, float) { return acc; });
+}
+
+void matmul_bf16_portable(const MatView& w, const std::uint32_t* x, std::size_t xs, const float* xscale, int batch,
+                          float* y, std::size_t ys) {
+    portable_matmul<float>(
+        w, x, xs, xscale, batch, y, ys,
+        [](float* acc, const std::uint8_t* wk, std::uint32_t word) {
+            const float x0 = from_bf16(static_cast<std::uint16_t>(word & 0xffff));
+            const float x1 = from_bf16(static_cast<std::uint16_t>(word >> 16));
+            std::uint16_t wv[32];
+            std::memcpy(wv, wk, 64);
+            for (int i = 0; i < 16; ++i) acc[i] += from_bf16(wv[2 * i]) * x0 + from_bf16(wv[2 * i + 1]) * x1;
+        },
+        [](float acc, int, float) { return acc; });
+}
+
+void matmul_int8_portable(const MatView& w, const std::uint32_t* x, std::size_t xs, const float* xscale, int batch,
+                          float* y, std::size_t ys) {
+    portable_matmul<std::int32_t>(
+        w, x, xs, xscale, batch, y, ys,
+        [](std::int32_t* acc, const std::uint8_t* wk, std::uint32_t word) {
+            std::int32_t xq[4];
+            for (int j = 0; j < 4; ++j) xq[j] = static_cast<std::int32_t>((word >> (8 * j)) & 0xff);
+            for (int i = 0; i < 16; ++i) {
+                for (int j = 0; j < 4; ++j) acc[i] += xq[j] * static_cast<std::int8_t>(wk[4 * i + j]);
+            }
+        },
+        [&w](std::int32_t acc, int row, float xsc) {
+            return static_cast<float>(acc - w.row_sum[row]) * w.scale[row] * xsc;
+        });
+}
+
+void prepare_f32_portable(const float* in, std::size_t in_stride, int cols, int batch, std::uint32_t* x,
+                          std::size_t xs, int, float*) {
+    for (int b = 0; b < batch; ++b) std::memcpy(x + b * xs, in + b * in_stride, static_cast<std::size_t>(cols) * 4);
+}
+
+void prepare_bf16_portable(const float* in, std::size_t in_stride, int cols, int batch, std::uint32_t* x,
+                           std::size_t xs, int ksteps, float*) {
+    for (int b = 0; b < batch; ++b) {
+        const float* src = in + b * in_stride;
+        for (int k = 0; k < ksteps; ++k) {
+            const std::uint32_t lo = to_bf16(src[2 * k]);
+            const std::uint32_t hi = 2 * k + 1 < cols ? to_bf16(src[2 * k + 1]) : 0u;
+            x[b * xs + k] = lo | (hi << 16);
+        }
+    }
+}
+
+void prepare_int8_portable(const float* in, std::size_t in_stride, int cols, int batch, std::uint32_t* x,
+                           std::size_t xs, int ksteps, float* xscale) {
+    for (int b = 0; b < batch; ++b) {
+        const float* src = in + b * in_stride;
+        float amax = 0.0f;
+        for (int c = 0; c < cols; ++c) amax = std::max(amax, std::fabs(src[c]));
+        const float scale = amax > 0.0f ? amax / 127.0f : 1.0f;
+        const float inv = 1.0f / scale;
+        xscale[b] = scale;
+        auto* dst = reinterpret_cast<std::uint8_t*>(x + b * xs);
+        for (int c = 0; c < ksteps * 4; ++c) {
+            const float q = c < cols ? std::nearbyint(src[c] * inv) : 0.0f;
+            dst[c] = static_cast<std::uint8_t>(static_cast<int>(std::clamp(q, -128.0f, 127.0f)) + 128);
+        }
+    }
+}
+
+PackedMatrix::PackedMatrix(const float* w, int rows, int cols, std::size_t row_stride, const float* bias,
+                           Precision precision, bool allow_simd)
+    : precision_(precision), rows_(rows), cols_(cols), panels_((rows + 15) / 16), ksteps_(ksteps_for(precision, cols)) {
+    const std::size_t pstride = static_cast<std::size_t>(ksteps_) * 64;
+    data_.assign(static_cast<std::size_t>(panels_) * pstride, 0);
+    bias_.assign(static_cast<std::size_t>(panels_) * 16, 0.0f);
+    if (bias) std::copy(bias, bias + rows, bias_.begin());
+    auto weight = [&](int r, int c) { return w[r * row_stride + c]; };
+    switch (precision) {
+    case Precision::fp32:
+        for (int r = 0; r < rows; ++r) {
+            float* panel = reinterpret_cast<float*>(data_.data() + (r / 16) * pstride);
+            for (int c = 0; c < cols; ++c) panel[c * 16 + r % 16] = weight(r, c);
+        }
+        break;
+    case Precision::bf16:
+        for (int r = 0; r < rows; ++r) {
+            auto* panel = reinterpret_cast<std::uint16_t*>(data_.data() + (r / 16) * pstride);
+            for (int c = 0; c < cols; ++c) panel[(c / 2) * 32 + (r % 16) * 2 + c % 2] = to_bf16(weight(r, c));
+        }
+        break;
+    case Precision::int8:
+        scale_.assign(static_cast<std::size_t>(panels_) * 16, 0.0f);
+        row_sum_.assign(static_cast<std::size_t>(panels_) * 16, 0);
+        for (int r = 0; r < rows; ++r) {
+            float amax = 0.0f;
+            for (int c = 0; c < cols; ++c) amax = std::max(amax, std::fabs(weight(r, c)));
+            const float scale = amax > 0.0f ? amax / 127.0f : 1.0f;
+            scale_[r] = scale;
+            auto* panel = reinterpret_cast<std::int8_t*>(data_.data() + (r / 16) * pstride);
+            std::int32_t sum = 0;
+            for (int c = 0; c < cols; ++c) {
+                const auto q = static_cast<std::int8_t>(std::clamp(std::nearbyint(weight(r, c) / scale), -127.0f, 127.0f));
+                panel[(c / 4) * 64 + (r % 16) * 4 + c % 4] = q;
+                sum += q;
+            }
+            row_sum_[r] = 128 * sum;
+        }
+        break;
+    }
+    const CpuKernels& cpu = cpu_kernels();
+    switch (precision) {
+    case Precision::fp32:
+        matmul_ = matmul_f32_portable;
+        prepare_ = prepare_f32_portable;
+#if defined(I2A_HAVE_AVX512_F32)
+        if (allow_simd && cpu.f32) matmul_ = matmul_f32_avx512, simd_ = true;
+#endif
+        break;
+    case Precision::bf16:
+        matmul_ = matmul_bf16_portable;
+        prepare_ = prepare_bf16_portable;
+#if defined(I2A_HAVE_AVX512_BF16)
+        if (allow_simd && cpu.bf16) matmul_ = matmul_bf16_avx512, prepare_ = prepare_bf16_avx512, simd_ = true;
+#endif
+        break;
+    case Precision::int8:
+        matmul_ = matmul_int8_portable;
+        prepare_ = prepare_int8_portable;
+#if defined(I2A_HAVE_AVX512_INT8)
+        if (allow_simd && cpu.int8) matmul_ = matmul_int8_avx512, prepare_ = prepare_int8_avx512, simd_ = true;
+#endif
+        break;
+    }
+    (void)cpu;
+    (void)allow_simd;
+}
+
+MatView PackedMatrix::view() const noexcept {
+    return MatView{data_.data(), bias_.data(), scale_.empty() ? nullptr : scale_.data(),
+                   row_sum_.empty() ? nullptr : row_sum_.data(), rows_, panels_, ksteps_};
+}
+
+std::size_t PackedMatrix::bytes() const noexcept {
+    return data_.size() + (bias_.size() + scale_.size()) * sizeof(float) + row_sum_.size() * sizeof(std::int32_t);
+}
+
+}  // namespace i2a::controller::detail

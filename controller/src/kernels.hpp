@@ -1,0 +1,98 @@
+// Packed weight matrices and the choice of kernel for each precision.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <cstdlib>
+#include <new>
+#include <vector>
+
+#include "i2a/controller/controller.hpp"
+#include "kernel_api.hpp"
+
+namespace i2a::controller::detail {
+
+/// 64-byte aligned storage for packed weights and activation buffers.
+template <class T>
+struct AlignedAllocator {
+    using value_type = T;
+    AlignedAllocator() noexcept = default;
+    template <class U>
+    AlignedAllocator(const AlignedAllocator<U>&) noexcept {}
+    T* allocate(std::size_t n) {
+        const std::size_t bytes = (n * sizeof(T) + 63) / 64 * 64;
+        void* p = std::aligned_alloc(64, bytes == 0 ? 64 : bytes);
+        if (p == nullptr) throw std::bad_alloc();
+        return static_cast<T*>(p);
+    }
+    void deallocate(T* p, std::size_t) noexcept { std::free(p); }
+    template <class U>
+    bool operator==(const AlignedAllocator<U>&) const noexcept { return true; }
+    template <class U>
+    bool operator!=(const AlignedAllocator<U>&) const noexcept { return false; }
+};
+
+template <class T>
+using AlignedVector = std::vector<T, AlignedAllocator<T>>;
+
+/// Which kernels this processor can run.
+struct CpuKernels {
+    bool f32 = false;
+    bool bf16 = false;
+    bool int8 = false;
+};
+/// Detected once per process.
+const CpuKernels& cpu_kernels() noexcept;
+
+/// Words of activation per input column group: ksteps for `cols` inputs at `precision`.
+int ksteps_for(Precision precision, int cols) noexcept;
+
+/// A weight matrix packed in 16-row panels (see kernel_api.hpp) with its bias and quantisation data.
+class PackedMatrix {
+public:
+    PackedMatrix() = default;
+    /// Packs rows x cols weights `w` (row r at w + r * row_stride) and `bias` (rows floats, or null).
+    PackedMatrix(const float* w, int rows, int cols, std::size_t row_stride, const float* bias, Precision precision,
+                 bool allow_simd);
+
+    MatView view() const noexcept;
+    int rows() const noexcept { return rows_; }
+    int cols() const noexcept { return cols_; }
+    int ksteps() const noexcept { return ksteps_; }
+    Precision precision() const noexcept { return precision_; }
+    bool simd() const noexcept { return simd_; }
+    /// Bytes a product reads: packed weights, bias and int8 scales.
+    std::size_t bytes() const noexcept;
+    std::uint64_t macs() const noexcept { return static_cast<std::uint64_t>(rows_) * static_cast<std::uint64_t>(cols_); }
+
+    /// Converts `batch` input rows into activation words (`xs` words per row) and scales.
+    void prepare(const float* in, std::size_t in_stride, int batch, std::uint32_t* x, std::size_t xs,
+                 float* xscale) const noexcept {
+        prepare_(in, in_stride, cols_, batch, x, xs, ksteps_, xscale);
+    }
+    /// y = W x + b for `batch` prepared rows.
+    void multiply(const std::uint32_t* x, std::size_t xs, const float* xscale, int batch, float* y,
+                  std::size_t ys) const noexcept {
+        matmul_(view(), x, xs, xscale, batch, y, ys);
+    }
+
+private:
+    Precision precision_ = Precision::fp32;
+    bool simd_ = false;
+    int rows_ = 0;
+    int cols_ = 0;
+    int panels_ = 0;
+    int ksteps_ = 0;
+    AlignedVector<std::uint8_t> data_;
+    AlignedVector<float> bias_;
+    AlignedVector<float> scale_;
+    AlignedVector<std::int32_t> row_sum_;
+    MatmulFn matmul_ = nullptr;
+    PrepareFn prepare_ = nullptr;
+};
+
+/// Round-to-nearest-even fp32 -> bf16 bits (the same rounding as VCVTNE2PS2BF16).
+std::uint16_t to_bf16(float f) noexcept;
+float from_bf16(std::uint16_t v) noexcept;
+
+}  // namespace i2a::controller::detail

@@ -1,0 +1,75 @@
+// The packed model and the layer operations the step is made of.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "i2a/controller/controller.hpp"
+#include "kernels.hpp"
+
+namespace i2a::controller::detail {
+
+/// RMSNorm epsilon (DreamerV3's Norm).
+constexpr float kNormEps = 1e-4f;
+
+/// A dense layer y = W x + b, optionally followed by RMSNorm (learned scale) and SiLU.
+struct DenseLayer {
+    PackedMatrix matrix;
+    AlignedVector<float> norm_scale;  ///< empty: no norm and no activation
+    bool norm() const noexcept { return !norm_scale.empty(); }
+    std::size_t bytes() const noexcept { return matrix.bytes() + norm_scale.size() * sizeof(float); }
+};
+
+/// A block-diagonal layer: block g maps its own input slice to its own output slice; RMSNorm (when present)
+/// runs over the whole output, as in DreamerV3's block GRU.
+struct BlockLayer {
+    std::vector<PackedMatrix> blocks;
+    AlignedVector<float> norm_scale;
+    int in_per_block = 0;
+    int out_per_block = 0;
+    std::size_t bytes() const noexcept;
+    std::uint64_t macs() const noexcept;
+};
+
+/// A 4x4 stride-2 convolution with padding 1, as a matrix [out, in*16] over im2col columns (ci, ky, kx).
+struct ConvLayer {
+    PackedMatrix matrix;
+    AlignedVector<float> norm_scale;
+    int in_channels = 0;
+    int out_channels = 0;
+    int in_width = 0;
+    int in_height = 0;
+    int out_width() const noexcept { return in_width / 2; }
+    int out_height() const noexcept { return in_height / 2; }
+};
+
+}  // namespace i2a::controller::detail
+
+namespace i2a::controller {
+
+struct Model::Impl {
+    HyperParams hp;
+    ModelOptions options;
+    std::string kernel_name;
+    detail::AlignedVector<float> null_embedding;
+    detail::DenseLayer lang_proj;
+    std::vector<detail::DenseLayer> enc;
+    std::vector<detail::ConvLayer> cnn;
+    detail::DenseLayer dynin[4];  ///< from h, z, previous action, previous projected embedding
+    detail::BlockLayer dynhid;
+    detail::BlockLayer dyngru;
+    detail::DenseLayer post0;
+    detail::DenseLayer post_out;
+    std::vector<detail::DenseLayer> actor;
+    std::vector<detail::DenseLayer> stop;
+    std::vector<detail::DenseLayer> value;
+    detail::DenseLayer actor_out;
+    detail::DenseLayer stop_out;
+    detail::DenseLayer value_out;
+    int max_ksteps = 0;          ///< largest ksteps of any dense or block matrix
+    std::size_t max_conv_words = 0;  ///< largest im2col activation words of one agent's conv layer
+    std::size_t max_conv_cols = 0;   ///< largest im2col floats of one agent's conv layer
+    std::size_t max_fmap = 0;        ///< largest feature map floats of one agent
+};
+
+}  // namespace i2a::controller
