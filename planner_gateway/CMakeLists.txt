@@ -10,6 +10,7 @@ add_library(i2a_planner_gateway
   src/basic_planners.cpp
   src/config_yaml.cpp
   src/context_text.cpp
+  src/engine.cpp
   src/factory.cpp
   src/http_client.cpp
   src/image_encoding.cpp

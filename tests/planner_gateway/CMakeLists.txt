@@ -8,3 +8,7 @@ i2a_target_warnings(i2a_pg_chat_server)
 i2a_add_test(test_planner_openai LABEL integration
   SOURCES test_openai_planner.cpp
   LIBRARIES i2a::planner_gateway i2a_pg_chat_server nlohmann_json::nlohmann_json)
+
+i2a_add_test(test_planner_engine LABEL unit
+  SOURCES test_engine.cpp
+  LIBRARIES i2a::planner_gateway)
