@@ -44,6 +44,7 @@ private:
     static void sink(void* arg, const dds_log_data_t* data) {
         auto* self = static_cast<LogCapture*>(arg);
         std::fwrite(data->message, 1, data->size, stderr);
+        if (data->size == 0 || data->message[data->size - 1] != '\n') std::fputc('\n', stderr);
         if ((data->priority & (DDS_LC_ERROR | DDS_LC_FATAL)) == 0) return;
         std::string line(data->message, data->size);
         while (!line.empty() && (line.back() == '\n' || line.back() == ' ')) line.pop_back();
@@ -95,13 +96,12 @@ std::shared_ptr<Domain> Domain::acquire(const TransportConfig& transport) {
             if (rc < 0) logged = capture.errors();
         }
         if (rc == DDS_RETCODE_PRECONDITION_NOT_MET) {
-            throw TransportError(std::string(vendor_name) + ": domain " + std::to_string(id) +
-                                 " was already created in this process outside i2a; its configuration cannot be "
-                                 "applied");
+            check(rc, "domain " + std::to_string(id) +
+                          " was already created in this process outside i2a, so its configuration cannot be applied");
         }
         if (rc < 0) {
-            throw TransportError(std::string(vendor_name) + ": cannot create domain " + std::to_string(id) + " from " +
-                                 describe_sources(transport) + ": " + (logged.empty() ? dds_strretcode(rc) : logged));
+            check(rc, "cannot create domain " + std::to_string(id) + " from " + describe_sources(transport) +
+                          (logged.empty() ? std::string() : ": " + logged));
         }
         std::unique_ptr<Domain> domain(new Domain(id, config, Entity(EntityDeleter::pointer(rc))));
         it = r.domains.emplace(id, std::make_pair(std::move(domain), 0)).first;
