@@ -278,6 +278,19 @@ ReplayConfig parse_replay_root(const yaml::Node& root) {
     return out;
 }
 
+// Loads a file the scenario points at. A file that cannot be opened is reported at the scenario
+// key that names it; errors inside the file name the file itself.
+template <class Loader>
+auto load_referenced(const yaml::Node& key, const char* what, Loader loader) {
+    const std::string path = resolve_path(key);
+    try {
+        return loader(path);
+    } catch (const ConfigError& e) {
+        if (e.line() == 0 && e.file() == path) key.fail(std::string("cannot open the ") + what + " '" + path + "'");
+        throw;
+    }
+}
+
 PlannerConfig parse_planner(const yaml::Node& p, const std::string& agent_id) {
     PlannerConfig cfg;
     cfg.agent_id = agent_id;
@@ -298,7 +311,7 @@ PlannerConfig parse_planner(const yaml::Node& p, const std::string& agent_id) {
             p.expect_keys({I2A_PLANNER_COMMON_KEYS, "rules"});
             if (!p.has("rules")) p["rules"].fail("missing: a rules file or a list of rules");
             if (p["rules"].is_scalar()) {
-                cfg.scripted = load_rules_file(resolve_path(p["rules"]));
+                cfg.scripted = load_referenced(p["rules"], "rules file", load_rules_file);
             } else {
                 cfg.scripted.rules = parse_rules(p["rules"]);
                 cfg.scripted.rules_file = p.file();
@@ -307,7 +320,7 @@ PlannerConfig parse_planner(const yaml::Node& p, const std::string& agent_id) {
         case PlannerKind::Replay:
             p.expect_keys({I2A_PLANNER_COMMON_KEYS, "file"});
             if (!p.has("file")) p["file"].fail("missing: the replay file");
-            cfg.replay = load_replay_file(resolve_path(p["file"]));
+            cfg.replay = load_referenced(p["file"], "replay file", load_replay_file);
             break;
         case PlannerKind::Human:
             p.expect_keys({I2A_PLANNER_COMMON_KEYS, "show_observations"});

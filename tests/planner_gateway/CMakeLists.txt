@@ -12,3 +12,11 @@ i2a_add_test(test_planner_openai LABEL integration
 i2a_add_test(test_planner_engine LABEL unit
   SOURCES test_engine.cpp
   LIBRARIES i2a::planner_gateway)
+
+i2a_add_test(test_planner_config LABEL unit
+  SOURCES test_config.cpp
+  LIBRARIES i2a::planner_gateway)
+
+i2a_add_test(test_planner_basic LABEL unit
+  SOURCES test_basic_planners.cpp
+  LIBRARIES i2a::planner_gateway)

@@ -1,0 +1,176 @@
+// The planners that need no model: scripted rules, replay files and a person at a terminal.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <future>
+#include <sstream>
+#include <thread>
+
+#include "i2a/planner_gateway/basic_planners.hpp"
+#include "test_support.hpp"
+
+namespace i2a::planner {
+namespace {
+
+using namespace std::chrono_literals;
+
+ScriptedRule rule(const std::string& say) {
+    ScriptedRule r;
+    r.say = say;
+    return r;
+}
+
+TEST(ScriptedPlanner, FirstMatchingRuleWins) {
+    PlannerConfig cfg;
+    cfg.agent_id = "a";
+    ScriptedRule stuck = rule("Turn around");
+    stuck.after_stop = "stuck";
+    ScriptedRule onion = rule("Put the onion in the pot");
+    onion.text_contains = "holding onion";
+    onion.message_to = "@all";
+    onion.message_text = "onion going in";
+    ScriptedRule hot = rule("Step back");
+    hot.feature = 1;
+    hot.above = 1.0;
+    hot.step_at_least = 10;
+    ScriptedRule regex = rule("Serve");
+    regex.text_matches = "soup (is )?ready";
+    ScriptedRule asked = rule("Help chef_1");
+    asked.inbox_contains = "help";
+    cfg.scripted.rules = {stuck, onion, hot, regex, asked, rule("Walk to the onions")};
+    ScriptedPlanner p(cfg);
+
+    auto emit_text = [&](PlannerContext c) { return p.emit(c).instruction.value_or("<none>"); };
+    EXPECT_EQ(emit_text(testing::context("a", 1, "empty hands")), "Walk to the onions");
+    const EmitResult onion_emit = p.emit(testing::context("a", 2, "holding onion"));
+    EXPECT_EQ(*onion_emit.instruction, "Put the onion in the pot");
+    ASSERT_TRUE(onion_emit.message);
+    EXPECT_EQ(onion_emit.message->to, "@all");
+    EXPECT_EQ(emit_text(testing::context("a", 9, "x")), "Walk to the onions");    // feature 1 is 1.5 but step < 10
+    EXPECT_EQ(emit_text(testing::context("a", 10, "x")), "Step back");
+    EXPECT_EQ(emit_text(testing::context("a", 3, "the soup ready")), "Serve");
+    PlannerContext chat = testing::context("a", 4, "x");
+    msg::ChatMessage m;
+    m.text = "can you help me?";
+    chat.inbox = {m};
+    EXPECT_EQ(emit_text(chat), "Help chef_1");
+    PlannerContext stopped = testing::context("a", 5, "holding onion");
+    stopped.instruction_id = 3;
+    stopped.last_stop = msg::StopEvent{"a", 3, 5, 0.2f, msg::StopCause::Stuck, 0};
+    EXPECT_EQ(emit_text(stopped), "Turn around");
+    stopped.last_stop->instruction_id = 2;  // a stop of an older instruction does not count
+    EXPECT_EQ(emit_text(stopped), "Put the onion in the pot");
+}
+
+TEST(ScriptedPlanner, AdvanceDraftsAndAsksToEmitWhenTheDraftChanges) {
+    PlannerConfig cfg;
+    ScriptedRule onion = rule("Put the onion in the pot");
+    onion.text_contains = "holding onion";
+    cfg.scripted.rules = {onion};
+    ScriptedPlanner p(cfg);
+    AdvanceResult r = p.advance(testing::context("a", 1, "empty"));
+    EXPECT_FALSE(r.wants_emit);
+    EXPECT_FALSE(p.emit(testing::context("a", 1, "empty")).instruction);  // no rule matches: nothing
+    PlannerContext c = testing::context("a", 2, "holding onion");
+    r = p.advance(c);
+    EXPECT_TRUE(r.wants_emit);
+    EXPECT_EQ(p.state().draft_instruction, "Put the onion in the pot");
+    c.instruction = "Put the onion in the pot";
+    EXPECT_FALSE(p.advance(c).wants_emit);  // already in force
+}
+
+PlannerConfig replay_config(std::vector<ReplayEntry> entries) {
+    PlannerConfig cfg;
+    cfg.replay.entries = std::move(entries);
+    return cfg;
+}
+
+TEST(ReplayPlanner, IssuesEntriesInOrderHonouringTheirSteps) {
+    ReplayEntry a{"Go left", std::nullopt, std::nullopt, ""};
+    ReplayEntry b{"Go right", 20, std::string("@all"), "turning"};
+    ReplayPlanner p(replay_config({a, b}));
+    EXPECT_FALSE(p.advance(testing::context("a", 0)).wants_emit);  // untimed: the mode decides
+    EXPECT_EQ(*p.emit(testing::context("a", 0)).instruction, "Go left");
+    EXPECT_FALSE(p.advance(testing::context("a", 10)).wants_emit);
+    EXPECT_FALSE(p.emit(testing::context("a", 10)).instruction);  // not before step 20
+    EXPECT_TRUE(p.advance(testing::context("a", 20)).wants_emit);
+    const EmitResult r = p.emit(testing::context("a", 21));
+    EXPECT_EQ(*r.instruction, "Go right");
+    EXPECT_EQ(r.message->text, "turning");
+    EXPECT_FALSE(p.emit(testing::context("a", 30)).instruction);  // the file is done
+    EXPECT_EQ(p.issued(), 2u);
+}
+
+TEST(ReplayPlanner, LoopsAndItsSimulatedLatencyIsInterruptible) {
+    PlannerConfig cfg = replay_config({{"One", std::nullopt, std::nullopt, ""}, {"Two", std::nullopt, std::nullopt, ""}});
+    cfg.replay.loop = true;
+    cfg.replay.advance_latency = 60s;
+    ReplayPlanner p(cfg);
+    EXPECT_EQ(*p.emit(testing::context("a", 0)).instruction, "One");
+    EXPECT_EQ(*p.emit(testing::context("a", 1)).instruction, "Two");
+    EXPECT_EQ(*p.emit(testing::context("a", 2)).instruction, "One");
+    auto slow = std::async(std::launch::async, [&] { return p.advance(testing::context("a", 3)); });
+    EXPECT_EQ(slow.wait_for(50ms), std::future_status::timeout);  // it is simulating reasoning
+    p.interrupt();
+    EXPECT_EQ(slow.wait_for(20s), std::future_status::ready);
+}
+
+class Pipe {
+public:
+    Pipe() {
+        if (::pipe(fds_) != 0) throw std::runtime_error("pipe failed");
+    }
+    ~Pipe() {
+        ::close(fds_[0]);
+        if (fds_[1] >= 0) ::close(fds_[1]);
+    }
+    int read_end() const { return fds_[0]; }
+    void type(const std::string& text) { ASSERT_EQ(::write(fds_[1], text.data(), text.size()), static_cast<ssize_t>(text.size())); }
+
+private:
+    int fds_[2];
+};
+
+TEST(HumanPlanner, TypedLinesBecomeInstructionsAndChat) {
+    Pipe pipe;
+    std::ostringstream out;
+    PlannerConfig cfg;
+    cfg.limits.max_instruction_chars = 40;
+    HumanPlanner p(cfg, pipe.read_end(), out);
+    pipe.type("/help\nWalk to the onions\n@chef_1 I take onions\n" + std::string(50, 'x') + "\nStir the pot\n");
+    PlannerContext c = testing::context("chef_0", 3, "at the counter");
+    msg::ChatMessage m;
+    m.sender = "chef_1";
+    m.recipient = "chef_0";
+    m.round = 2;
+    m.text = "ok, I cut";
+    c.inbox = {m};
+    // The input thread reads asynchronously: poll advance until both instructions are queued.
+    AdvanceResult r;
+    for (int i = 0; i < 2000 && p.state().plan != "2 typed instructions waiting"; ++i) std::this_thread::sleep_for(5ms);
+    r = p.advance(c);
+    EXPECT_TRUE(r.wants_emit);
+    ASSERT_TRUE(r.message);
+    EXPECT_EQ(r.message->to, "chef_1");
+    EXPECT_EQ(r.message->text, "I take onions");
+    EXPECT_EQ(*p.emit(c).instruction, "Walk to the onions");
+    EXPECT_EQ(*p.emit(c).instruction, "Stir the pot");
+    EXPECT_FALSE(p.emit(c).instruction);
+    const std::string shown = out.str();
+    EXPECT_NE(shown.find("type an instruction"), std::string::npos) << shown;
+    EXPECT_NE(shown.find("instruction too long"), std::string::npos) << shown;
+    EXPECT_NE(shown.find("[step 3]"), std::string::npos) << shown;
+    EXPECT_NE(shown.find("at the counter"), std::string::npos) << shown;
+    EXPECT_NE(shown.find("[chat] [round 2] chef_1 -> you: ok, I cut"), std::string::npos) << shown;
+}
+
+TEST(HumanPlanner, StopsWithoutWaitingForAKeypress) {
+    Pipe pipe;
+    std::ostringstream out;
+    auto p = std::make_unique<HumanPlanner>(PlannerConfig{}, pipe.read_end(), out);
+    auto done = std::async(std::launch::async, [&] { p.reset(); });
+    EXPECT_EQ(done.wait_for(20s), std::future_status::ready);
+}
+
+}  // namespace
+}  // namespace i2a::planner
