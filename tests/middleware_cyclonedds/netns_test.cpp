@@ -4,48 +4,46 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
-#include <array>
-#include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <string>
 
 #include "i2a/middleware/backend_registry.hpp"
 
 namespace {
 
-struct CommandResult {
-    int status = -1;
-    std::string out;
-};
-
-CommandResult run(const std::string& command) {
-    CommandResult r;
-    FILE* pipe = ::popen(command.c_str(), "r");
-    if (pipe == nullptr) return r;
-    std::array<char, 4096> buf{};
-    std::size_t n = 0;
-    while ((n = std::fread(buf.data(), 1, buf.size(), pipe)) > 0) r.out.append(buf.data(), n);
-    r.status = ::pclose(pipe);
-    return r;
+// The unshare invocation that works here: root may create a network namespace directly, others
+// through a user namespace. Empty when neither is allowed.
+std::string unshare_command() {
+    for (const std::string u : {"unshare -n", "unshare -rn"}) {
+        if (std::system((u + " true > /dev/null 2>&1").c_str()) == 0) return u;
+    }
+    return "";
 }
 
 class CycloneLoopbackOnly : public ::testing::Test {
 protected:
     void SetUp() override {
         if (!i2a::mw::has_vendor("cyclonedds")) GTEST_SKIP() << "cyclonedds not compiled in";
-        for (const char* u : {"unshare -n", "unshare -rn"}) {
-            if (run(std::string(u) + " true 2>/dev/null").status == 0) {
-                unshare_ = u;
-                break;
-            }
-        }
+        unshare_ = unshare_command();
         if (unshare_.empty()) GTEST_SKIP() << "cannot create a network namespace here (unshare -n / -rn refused)";
         dir_ = std::filesystem::temp_directory_path() / ("i2a-cyclonedds-netns-" + std::to_string(::getpid()));
         std::filesystem::create_directories(dir_);
     }
     void TearDown() override {
         if (!dir_.empty()) std::filesystem::remove_all(dir_);
+    }
+
+    // Runs `script` with sh inside a fresh network namespace; returns its exit status, and its
+    // output in `output`.
+    int in_namespace(const std::string& script, std::string& output) const {
+        const std::string log = (dir_ / "output.txt").string();
+        const int status = std::system((unshare_ + " sh -c '" + script + "' > " + log + " 2>&1").c_str());
+        std::ifstream in(log);
+        output.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+        return status;
     }
 
     std::string unshare_;
@@ -67,8 +65,8 @@ TEST_F(CycloneLoopbackOnly, TwelveControllersAndAPlannerMeetByUnicast) {
                         peer + " " + scenario + " controller c$i & pids=\"$pids $!\"; done; " + peer + " " +
                         scenario + " planner " + std::to_string(controllers) +
                         "; rc=$?; for p in $pids; do wait $p || rc=1; done; exit $rc";
-    const CommandResult r = run(unshare_ + " sh -c '" + inner + "' 2>&1");
-    EXPECT_EQ(r.status, 0) << r.out;
+    std::string output;
+    EXPECT_EQ(in_namespace(inner, output), 0) << output;
 }
 
 }  // namespace
