@@ -20,6 +20,7 @@ std::string join(std::initializer_list<const char*> items) {
 }
 
 int line_of(const YAML::Node& node, int fallback) {
+    if (!node.IsDefined()) return fallback;
     const YAML::Mark mark = node.Mark();
     return mark.line >= 0 ? mark.line + 1 : fallback;
 }
@@ -53,19 +54,25 @@ Node::Node(std::shared_ptr<const std::string> file, YAML::Node node, std::string
     : file_(std::move(file)), node_(std::move(node)), path_(std::move(path)), line_(line_of(node_, line)) {}
 
 bool Node::has(const std::string& key) const {
-    if (!node_.IsMap()) return false;
+    if (!node_.IsDefined() || !node_.IsMap()) return false;
     const YAML::Node child = node_[key];
     return child.IsDefined() && !child.IsNull();
 }
 
 Node Node::operator[](const std::string& key) const {
     if (defined() && !node_.IsMap()) fail("expected a mapping with key '" + key + "'");
-    YAML::Node child = node_.IsMap() ? node_[key] : YAML::Node(YAML::NodeType::Undefined);
+    // A missing key yields yaml-cpp's "invalid" node, which throws on most calls: use a plain
+    // undefined node instead so that chains like a["b"]["c"] stay safe.
+    YAML::Node child(YAML::NodeType::Undefined);
+    if (node_.IsDefined() && node_.IsMap()) {
+        const YAML::Node found = node_[key];
+        if (found.IsDefined()) child = found;
+    }
     return Node(file_, child, child_path(path_, key), line_);
 }
 
 std::vector<Node> Node::elements() const {
-    if (!node_.IsSequence()) fail("expected a list");
+    if (!node_.IsDefined() || !node_.IsSequence()) fail("expected a list");
     std::vector<Node> out;
     std::size_t i = 0;
     for (const YAML::Node& child : node_) {
@@ -85,7 +92,7 @@ std::vector<std::pair<std::string, Node>> Node::entries() const {
 }
 
 void Node::expect_map() const {
-    if (!node_.IsMap()) fail("expected a mapping");
+    if (!node_.IsDefined() || !node_.IsMap()) fail("expected a mapping");
 }
 
 void Node::expect_keys(std::initializer_list<const char*> allowed) const {

@@ -35,9 +35,9 @@ public:
     int line() const noexcept { return line_; }
 
     bool defined() const { return node_.IsDefined() && !node_.IsNull(); }
-    bool is_map() const { return node_.IsMap(); }
-    bool is_sequence() const { return node_.IsSequence(); }
-    bool is_scalar() const { return node_.IsScalar(); }
+    bool is_map() const { return node_.IsDefined() && node_.IsMap(); }
+    bool is_sequence() const { return node_.IsDefined() && node_.IsSequence(); }
+    bool is_scalar() const { return node_.IsDefined() && node_.IsScalar(); }
     bool has(const std::string& key) const;
 
     /// The child at `key` (absent children are allowed; check defined()).

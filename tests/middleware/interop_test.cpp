@@ -14,6 +14,8 @@ struct Pair {
     std::string there;  // the vendor of the echo process
 };
 
+void PrintTo(const Pair& p, std::ostream* os) { *os << p.here << " -> " << p.there; }
+
 std::string pair_name(const ::testing::TestParamInfo<Pair>& info) { return info.param.here + "_to_" + info.param.there; }
 
 class Interop : public ::testing::TestWithParam<Pair> {

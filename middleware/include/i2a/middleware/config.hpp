@@ -54,7 +54,7 @@ struct QosSet {
 /// The transport-related part of a scenario YAML.
 struct MiddlewareConfig {
     TransportConfig transport;
-    QosSet qos;
+    QosSet qos = QosSet::defaults();
 };
 
 /// Reads the `transport:` and `qos:` sections of a YAML file (other top-level sections are
