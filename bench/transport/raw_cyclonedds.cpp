@@ -34,10 +34,10 @@ public:
         dds_qset_reliability(qos, DDS_RELIABILITY_RELIABLE, DDS_MSECS(100));
         dds_qset_durability(qos, DDS_DURABILITY_VOLATILE);
         dds_qset_history(qos, DDS_HISTORY_KEEP_LAST, 1);
-        const dds_entity_t wt = dds_create_topic(participant_, &i2a_Observation_desc, write_topic.c_str(), nullptr,
-                                                 nullptr);
-        const dds_entity_t rt = dds_create_topic(participant_, &i2a_Observation_desc, read_topic.c_str(), nullptr,
-                                                 nullptr);
+        const dds_entity_t wt =
+            dds_create_topic(participant_, &i2a_Observation_desc, write_topic.c_str(), nullptr, nullptr);
+        const dds_entity_t rt =
+            dds_create_topic(participant_, &i2a_Observation_desc, read_topic.c_str(), nullptr, nullptr);
         writer_ = dds_create_writer(participant_, check(wt, "create topic"), qos, nullptr);
         reader_ = dds_create_reader(participant_, check(rt, "create topic"), qos, nullptr);
         dds_delete_qos(qos);
@@ -122,7 +122,8 @@ std::vector<std::int64_t> raw_cyclonedds_ping(const PingPongOptions& options) {
             if (ep.received().step == sample.step) break;
         }
         const auto stop = Clock::now();
-        if (i >= options.warmup) rtt.push_back(std::chrono::duration_cast<std::chrono::nanoseconds>(stop - start).count());
+        if (i >= options.warmup)
+            rtt.push_back(std::chrono::duration_cast<std::chrono::nanoseconds>(stop - start).count());
     }
     sample.done = true;
     ep.write(sample);

@@ -46,9 +46,9 @@ class CycloneBackend : public ::testing::Test {
 protected:
     void SetUp() override {
         if (!mw::has_vendor(cyclone)) GTEST_SKIP() << "cyclonedds not compiled in";
-        dir_ = std::filesystem::temp_directory_path() /
-               ("i2a-cyclonedds-" + std::to_string(::getpid()) + "-" +
-                ::testing::UnitTest::GetInstance()->current_test_info()->name());
+        dir_ =
+            std::filesystem::temp_directory_path() / ("i2a-cyclonedds-" + std::to_string(::getpid()) + "-" +
+                                                      ::testing::UnitTest::GetInstance()->current_test_info()->name());
         std::filesystem::create_directories(dir_);
     }
     void TearDown() override {
@@ -118,9 +118,10 @@ TEST_F(CycloneBackend, AnUnknownInterfaceNamesVendorDomainAndInterface) {
 
 TEST_F(CycloneBackend, AWellFormedVendorXmlCycloneRefusesNamesTheFile) {
     mw::TransportConfig t = test_transport(cyclone);
-    t.vendor_xml_file = write_file(
-        "cyclone.xml", "<CycloneDDS><Domain><General><AllowMulticast>sometimes</AllowMulticast></General></Domain>"
-                       "</CycloneDDS>\n");
+    t.vendor_xml_file =
+        write_file("cyclone.xml",
+                   "<CycloneDDS><Domain><General><AllowMulticast>sometimes</AllowMulticast></General></Domain>"
+                   "</CycloneDDS>\n");
     const auto refused = transport_error(t);
     ASSERT_TRUE(refused.has_value());
     EXPECT_TRUE(contains(*refused, "cyclonedds")) << *refused;
@@ -144,16 +145,15 @@ std::string traced_setting(const std::string& trace_file, const std::string& set
 TEST_F(CycloneBackend, VendorXmlAppliesOverTheNetworkSection) {
     const std::string trace = (dir_ / "trace.log").string();
     mw::TransportConfig t = test_transport(cyclone);
-    t.network.multicast = true;             // overridden by the file below
-    t.network.max_participant_index = 17;   // not in the file: stays
+    t.network.multicast = true;            // overridden by the file below
+    t.network.max_participant_index = 17;  // not in the file: stays
     t.vendor_xml_file = write_file("cyclone.xml",
                                    "<CycloneDDS><Domain><General><AllowMulticast>false</AllowMulticast></General>"
                                    "<Tracing><Verbosity>config</Verbosity><OutputFile>" +
                                        trace + "</OutputFile></Tracing></Domain></CycloneDDS>\n");
-    {
-        mw::Participant p(t);
-    }
-    EXPECT_TRUE(contains(traced_setting(trace, "General/AllowMulticast"), ": false ")) << traced_setting(trace, "General/AllowMulticast");
+    { mw::Participant p(t); }
+    EXPECT_TRUE(contains(traced_setting(trace, "General/AllowMulticast"), ": false "))
+        << traced_setting(trace, "General/AllowMulticast");
     EXPECT_TRUE(contains(traced_setting(trace, "Discovery/MaxAutoParticipantIndex"), ": 17 "))
         << traced_setting(trace, "Discovery/MaxAutoParticipantIndex");
 }
@@ -176,7 +176,8 @@ TEST_F(CycloneBackend, DisposeNoticesAreConsumedAndSkipped) {
     }
     // The writer left: its instance is disposed and unregistered, which reaches the reader as a
     // sample without data (data-available fires). Neither take, read nor waits may return it.
-    ASSERT_TRUE(eventually([&] { return reader.counters().matched == 0 && reader.counters().data_available > notified; }));
+    ASSERT_TRUE(
+        eventually([&] { return reader.counters().matched == 0 && reader.counters().data_available > notified; }));
     EXPECT_TRUE(reader.read().empty());
     EXPECT_FALSE(reader.wait_for_data(100ms));
     EXPECT_FALSE(reader.take_one().has_value());

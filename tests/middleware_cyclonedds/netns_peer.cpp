@@ -58,7 +58,8 @@ int controller(const mw::MiddlewareConfig& config, const std::string& name) {
     reply.recipient = "planner";
     reply.text = "got 7";
     // Wait for the planner's reader before writing: a volatile sample written earlier is lost.
-    if (!replies.wait_for_matched(1, patience) || !replies.write(reply) || !replies.wait_for_acknowledgments(patience)) {
+    if (!replies.wait_for_matched(1, patience) || !replies.write(reply) ||
+        !replies.wait_for_acknowledgments(patience)) {
         return std::fprintf(stderr, "%s: reply not delivered\n", name.c_str()), 1;
     }
     return 0;

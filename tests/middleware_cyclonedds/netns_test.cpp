@@ -62,8 +62,8 @@ TEST_F(CycloneLoopbackOnly, TwelveControllersAndAPlannerMeetByUnicast) {
     constexpr int controllers = 12;  // Cyclone alone probes indices 0..9 only
     const std::string peer = I2A_CYCLONEDDS_PEER;
     std::string inner = "ip link set lo up && pids= && for i in $(seq " + std::to_string(controllers) + "); do " +
-                        peer + " " + scenario + " controller c$i & pids=\"$pids $!\"; done; " + peer + " " +
-                        scenario + " planner " + std::to_string(controllers) +
+                        peer + " " + scenario + " controller c$i & pids=\"$pids $!\"; done; " + peer + " " + scenario +
+                        " planner " + std::to_string(controllers) +
                         "; rc=$?; for p in $pids; do wait $p || rc=1; done; exit $rc";
     std::string output;
     EXPECT_EQ(in_namespace(inner, output), 0) << output;

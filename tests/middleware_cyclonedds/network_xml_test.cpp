@@ -1,11 +1,12 @@
 // Unit: the YAML network section as Cyclone configuration, and the order of configuration sources.
 // (That Cyclone accepts and acts on it is shown by backend_test and netns_test.)
+#include "network_xml.hpp"
+
 #include <gtest/gtest.h>
 
 #include <string>
 
 #include "i2a/core/error.hpp"
-#include "network_xml.hpp"
 
 namespace i2a::mw::cyclonedds {
 namespace {

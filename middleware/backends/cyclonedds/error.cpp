@@ -1,6 +1,6 @@
-#include "cyclone.hpp"
-
 #include "i2a/core/error.hpp"
+
+#include "cyclone.hpp"
 
 namespace i2a::mw::cyclonedds {
 

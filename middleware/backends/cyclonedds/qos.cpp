@@ -46,8 +46,8 @@ Qos make_endpoint_qos(const QosProfile& profile, EndpointRole role) {
     dds_qos_t* q = qos.get();
     const bool reliable = profile.reliability == Reliability::Reliable;
     dds_qset_reliability(q, reliable ? DDS_RELIABILITY_RELIABLE : DDS_RELIABILITY_BEST_EFFORT, max_blocking_time);
-    dds_qset_durability(q, profile.durability == Durability::TransientLocal ? DDS_DURABILITY_TRANSIENT_LOCAL
-                                                                            : DDS_DURABILITY_VOLATILE);
+    dds_qset_durability(
+        q, profile.durability == Durability::TransientLocal ? DDS_DURABILITY_TRANSIENT_LOCAL : DDS_DURABILITY_VOLATILE);
     const dds_history_kind_t history =
         profile.history == HistoryKind::KeepLast ? DDS_HISTORY_KEEP_LAST : DDS_HISTORY_KEEP_ALL;
     const std::int32_t depth = profile.history == HistoryKind::KeepLast ? profile.depth : 1;
@@ -55,9 +55,10 @@ Qos make_endpoint_qos(const QosProfile& profile, EndpointRole role) {
     dds_qset_resource_limits(q, DDS_LENGTH_UNLIMITED, DDS_LENGTH_UNLIMITED, DDS_LENGTH_UNLIMITED);
     dds_qset_deadline(q, to_cyclone(profile.deadline));
     dds_qset_liveliness(q,
-                        profile.liveliness == LivelinessKind::Automatic             ? DDS_LIVELINESS_AUTOMATIC
-                        : profile.liveliness == LivelinessKind::ManualByParticipant ? DDS_LIVELINESS_MANUAL_BY_PARTICIPANT
-                                                                                    : DDS_LIVELINESS_MANUAL_BY_TOPIC,
+                        profile.liveliness == LivelinessKind::Automatic ? DDS_LIVELINESS_AUTOMATIC
+                        : profile.liveliness == LivelinessKind::ManualByParticipant
+                            ? DDS_LIVELINESS_MANUAL_BY_PARTICIPANT
+                            : DDS_LIVELINESS_MANUAL_BY_TOPIC,
                         to_cyclone(profile.lease));
     if (role == EndpointRole::Writer) {
         dds_qset_lifespan(q, to_cyclone(profile.lifespan));

@@ -36,8 +36,8 @@ void on_sample_rejected(dds_entity_t, const dds_sample_rejected_status_t status,
 }
 void on_liveliness_changed(dds_entity_t, const dds_liveliness_changed_status_t status, void* arg) {
     // One event moves a writer between alive and not alive: count it once, not once per side.
-    const std::uint32_t change =
-        static_cast<std::uint32_t>(std::max(std::abs(status.alive_count_change), std::abs(status.not_alive_count_change)));
+    const std::uint32_t change = static_cast<std::uint32_t>(
+        std::max(std::abs(status.alive_count_change), std::abs(status.not_alive_count_change)));
     static_cast<EndpointState*>(arg)->post_liveliness_changed(static_cast<std::int32_t>(status.alive_count), change);
 }
 
@@ -73,10 +73,10 @@ public:
         dds_lset_sample_lost(listener.get(), on_sample_lost);
         dds_lset_sample_rejected(listener.get(), on_sample_rejected);
         dds_lset_liveliness_changed(listener.get(), on_liveliness_changed);
-        reader_ = make_entity(dds_create_reader(handle(subscriber_), topic,
-                                                make_endpoint_qos(spec.qos, EndpointRole::Reader).get(),
-                                                listener.get()),
-                              "cannot create the " + where);
+        reader_ =
+            make_entity(dds_create_reader(handle(subscriber_), topic,
+                                          make_endpoint_qos(spec.qos, EndpointRole::Reader).get(), listener.get()),
+                        "cannot create the " + where);
         any_sample_ = make_entity(dds_create_readcondition(handle(reader_), DDS_ANY_STATE),
                                   "cannot create the read condition of the " + where);
     }
@@ -169,8 +169,8 @@ private:
         for (;;) {
             data.resize(size);
             infos.resize(size);
-            const dds_return_t got =
-                dds_readcdr(handle(reader_), data.data(), static_cast<std::uint32_t>(size), infos.data(), DDS_ANY_STATE);
+            const dds_return_t got = dds_readcdr(handle(reader_), data.data(), static_cast<std::uint32_t>(size),
+                                                 infos.data(), DDS_ANY_STATE);
             if (got <= 0) return 0;
             if (static_cast<std::size_t>(got) < size || size == limit) return static_cast<std::size_t>(got);
             for (dds_return_t i = 0; i < got; ++i) ddsi_serdata_unref(data[static_cast<std::size_t>(i)]);

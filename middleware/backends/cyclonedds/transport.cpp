@@ -1,4 +1,6 @@
 // The Cyclone DDS participant, and the entry points backend_registry.cpp expects.
+#include "i2a/middleware/transport.hpp"
+
 #include <map>
 #include <mutex>
 #include <optional>
@@ -9,7 +11,6 @@
 #include "domain.hpp"
 #include "endpoints.hpp"
 #include "i2a/core/error.hpp"
-#include "i2a/middleware/transport.hpp"
 
 namespace i2a::mw::cyclonedds {
 
@@ -48,10 +49,10 @@ private:
             }
             return handle(it->second.second);
         }
-        Entity topic = make_entity(
-            dds_create_topic(handle(participant_), type_support(spec.kind).descriptor, spec.topic.c_str(), nullptr,
-                             nullptr),
-            "cannot create topic '" + spec.topic + "' of type " + std::string(type_name(spec.kind)));
+        Entity topic =
+            make_entity(dds_create_topic(handle(participant_), type_support(spec.kind).descriptor, spec.topic.c_str(),
+                                         nullptr, nullptr),
+                        "cannot create topic '" + spec.topic + "' of type " + std::string(type_name(spec.kind)));
         const dds_entity_t h = handle(topic);
         topics_.emplace(spec.topic, std::make_pair(spec.kind, std::move(topic)));
         return h;

@@ -10,7 +10,8 @@ namespace {
 
 // Listener callbacks run on Cyclone threads and only post to the EndpointState.
 void on_publication_matched(dds_entity_t, const dds_publication_matched_status_t status, void* arg) {
-    static_cast<EndpointState*>(arg)->post_matched(status.current_count, status.total_count_change);
+    static_cast<EndpointState*>(arg)->post_matched(static_cast<std::int32_t>(status.current_count),
+                                                   static_cast<std::int32_t>(status.total_count_change));
 }
 void on_offered_deadline_missed(dds_entity_t, const dds_offered_deadline_missed_status_t status, void* arg) {
     static_cast<EndpointState*>(arg)->post_deadline_missed(status.total_count_change);
@@ -37,10 +38,10 @@ public:
         dds_lset_offered_deadline_missed(listener.get(), on_offered_deadline_missed);
         dds_lset_offered_incompatible_qos(listener.get(), on_offered_incompatible_qos);
         dds_lset_liveliness_lost(listener.get(), on_liveliness_lost);
-        writer_ = make_entity(dds_create_writer(handle(publisher_), topic,
-                                                make_endpoint_qos(spec.qos, EndpointRole::Writer).get(),
-                                                listener.get()),
-                              "cannot create the " + where);
+        writer_ =
+            make_entity(dds_create_writer(handle(publisher_), topic,
+                                          make_endpoint_qos(spec.qos, EndpointRole::Writer).get(), listener.get()),
+                        "cannot create the " + where);
     }
 
     WriteStatus write(const void* sample) noexcept override {
