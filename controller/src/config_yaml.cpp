@@ -35,7 +35,7 @@ ControllerConfig parse(const yaml::Node& root, const std::filesystem::path& base
     const yaml::Node c = root["controller"];
     if (!c.defined()) c.fail("missing section");
     c.expect_keys({"preset", "sizes", "observation", "actions", "weights", "init_seed", "precision", "temperature",
-                   "stop_threshold", "strict", "greedy", "noop_action", "value", "seed", "simd"});
+                   "stop_threshold", "strict", "greedy", "latent_mode", "noop_action", "value", "seed", "simd"});
     ControllerConfig cfg;
     if (c["preset"].defined()) {
         cfg.preset = c["preset"].as_string();
@@ -106,6 +106,7 @@ ControllerConfig parse(const yaml::Node& root, const std::filesystem::path& base
     }
     if (c["strict"].defined()) o.strict = c["strict"].as_bool();
     if (c["greedy"].defined()) o.greedy = c["greedy"].as_bool();
+    if (c["latent_mode"].defined()) o.latent_mode = c["latent_mode"].as_bool();
     if (c["value"].defined()) o.compute_value = c["value"].as_bool();
     if (c["seed"].defined()) o.seed = static_cast<std::uint64_t>(c["seed"].as_int(0, std::numeric_limits<std::int64_t>::max()));
     if (const auto n = c["noop_action"]; n.defined()) {

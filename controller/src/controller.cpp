@@ -132,10 +132,8 @@ Controller::Controller(std::shared_ptr<const Model> model, const ControllerOptio
     w.in_force.assign(n, 0);
     w.fresh.assign(n, 0);
     w.words_stride = static_cast<std::size_t>(m.max_ksteps);
-    std::size_t pixels = 0;
-    for (const auto& c : m.cnn) pixels = std::max(pixels, static_cast<std::size_t>(c.out_width()) * c.out_height());
     Workspace::size(w.words, std::max(n * w.words_stride, n * m.max_conv_words));
-    Workspace::size(w.xscale, n * std::max<std::size_t>(1, pixels));
+    Workspace::size(w.xscale, n * std::max(static_cast<std::size_t>(m.max_scale_stride), m.max_conv_scales));
     Workspace::size(w.e_in, n * hp.embed_dim);
     Workspace::size(w.ehat, n * H);
     Workspace::size(w.x_sym, n * std::max(hp.obs_dim, 1));
@@ -246,18 +244,17 @@ public:
         }
         block(m_.dynhid, w_.block_in.data(), G * in_g, w_.u.data(), D);
         block(m_.dyngru, w_.u.data(), D, w_.gates.data(), 3 * D);
+        // Gates, vectorised by Eigen: h = h_prev + sigma(u - 1) * (tanh(sigma(r) * c) - h_prev) per block.
+        using Eigen::ArrayXf;
+        using CMap = Eigen::Map<const ArrayXf>;
+        const auto n = static_cast<Eigen::Index>(Dg);
         for (int b = 0; b < n_; ++b) {
-            const float* gates = w_.gates.data() + b * 3 * D;
-            const float* h = w_.h.data() + b * D;
-            float* out = w_.h_new.data() + b * D;
             for (std::size_t g = 0; g < G; ++g) {
-                const float* gg = gates + g * 3 * Dg;
-                for (std::size_t j = 0; j < Dg; ++j) {
-                    const float reset = sigmoid(gg[j]);
-                    const float cand = std::tanh(reset * gg[Dg + j]);
-                    const float update = sigmoid(gg[2 * Dg + j] - 1.0f);
-                    out[g * Dg + j] = update * cand + (1.0f - update) * h[g * Dg + j];
-                }
+                const float* gg = w_.gates.data() + b * 3 * D + g * 3 * Dg;
+                const CMap reset(gg, n), cand(gg + Dg, n), update(gg + 2 * Dg, n), h(w_.h.data() + b * D + g * Dg, n);
+                Eigen::Map<ArrayXf> out(w_.h_new.data() + b * D + g * Dg, n);
+                out = h + (1.0f + (1.0f - update).exp()).inverse() *
+                              (((1.0f + (-reset).exp()).inverse() * cand).tanh() - h);
             }
         }
     }
@@ -330,7 +327,7 @@ public:
             for (int b = 0; b < n_; ++b) {
                 const int rows = static_cast<int>(pixels);
                 std::uint32_t* wd = w_.words.data() + b * pixels * ks;
-                float* sc = w_.xscale.data() + b * pixels;
+                float* sc = w_.xscale.data() + b * pixels * c.matrix.scale_stride();
                 c.matrix.prepare(w_.im2col.data() + b * pixels * kc, kc, rows, wd, ks, sc);
                 float* y = nxt + b * m_.max_fmap;
                 c.matrix.multiply(wd, ks, sc, rows, y, c.out_channels);
@@ -365,7 +362,7 @@ public:
                 softmax(p, C, 1.0f);
                 for (int c = 0; c < C; ++c) p[c] = (1.0f - hp_.unimix) * p[c] + mix;
                 int k = 0;
-                if (o_.greedy) k = argmax(p, C);
+                if (o_.latent_mode) k = argmax(p, C);
                 else if (w_.valid[b]) k = sample(p, C, w_.rng[b].uniform());
                 z[s * C + k] = 1.0f;
             }

@@ -16,27 +16,35 @@
 
 namespace i2a::controller::detail {
 
-/// Activation words summed into one partial accumulator before it is added to the row total.
+/// fp32/bf16: activation words summed into one partial accumulator before it is added to the row total
+/// (blocked summation keeps the rounding error of long rows small).
 constexpr int kAccumulateBlock = 64;
+/// int8: activation words (4 columns each) sharing one activation scale. Per-block scales keep a small
+/// segment of a concatenated input (the projected instruction next to h_t) from being crushed by the
+/// largest value of the whole vector.
+constexpr int kInt8Block = 32;
+
+/// Activation scales per batch item: one per int8 block of `ksteps` words.
+constexpr int int8_blocks(int ksteps) { return (ksteps + kInt8Block - 1) / kInt8Block; }
 
 /// A packed matrix as the kernels see it.
 struct MatView {
     const std::uint8_t* data;     ///< panels * ksteps * 64 bytes, 64-byte aligned
     const float* bias;            ///< panels * 16 floats (zero padded)
     const float* scale;           ///< int8: per-row dequantisation scale, panels * 16 (else null)
-    const std::int32_t* row_sum;  ///< int8: 128 * sum of the row's int8 weights, panels * 16 (else null)
+    const std::int32_t* row_sum;  ///< int8: 128 * sum of each block's int8 weights, [panel][block][16] (else null)
     int rows;
     int panels;
     int ksteps;
 };
 
 /// y[b * ys + r] = sum_k W[r, k] x[b, k] (+ bias[r]) for r < rows, b < batch. `x` holds `xs` words per item,
-/// `xscale` one dequantisation scale per item (int8 only).
+/// `xscale` int8_blocks(ksteps) dequantisation scales per item (int8 only).
 using MatmulFn = void (*)(const MatView& w, const std::uint32_t* x, std::size_t xs, const float* xscale, int batch,
                           float* y, std::size_t ys);
 
 /// Converts `batch` rows of `cols` floats (stride `in_stride`) into activation words (stride `xs` words,
-/// ksteps = words per row, padding words neutral) and writes one scale per row (int8 only).
+/// ksteps = words per row, padding words neutral) and writes int8_blocks(ksteps) scales per row (int8 only).
 using PrepareFn = void (*)(const float* in, std::size_t in_stride, int cols, int batch, std::uint32_t* x,
                            std::size_t xs, int ksteps, float* xscale);
 

@@ -7,12 +7,18 @@ namespace {
 
 struct OpBf16 {
     using Acc = __m512;
-    static __m512 add(__m512 a, __m512 b) { return _mm512_add_ps(a, b); }
-    static __m512 zero() { return _mm512_setzero_ps(); }
-    static __m512 dot(__m512 acc, __m512i w, __m512i x) {
-        return _mm512_dpbf16_ps(acc, reinterpret_cast<__m512bh&>(w), reinterpret_cast<__m512bh&>(x));
+    static __m512 fold(__m512 total, __m512 acc, const MatView&, int, int, int, const float*, int) {
+        return _mm512_add_ps(total, acc);
     }
-    static __m512 finish(__m512 acc, const MatView&, int, float) { return acc; }
+    static __m512 zero() { return _mm512_setzero_ps(); }
+    static constexpr int kBlock = kAccumulateBlock;
+    static int scales_per_item(int) { return 0; }
+    // Inline asm keeps the accumulator in place: GCC 12 copies it around the intrinsic's destructive form.
+    static __m512 dot(__m512 acc, __m512i w, __m512i x) {
+        __asm__("vdpbf16ps %[w], %[x], %[acc]" : [acc] "+v"(acc) : [x] "v"(x), [w] "v"(w));
+        return acc;
+    }
+    static __m512 finish(__m512 total, const MatView&, int) { return total; }
 };
 
 }  // namespace

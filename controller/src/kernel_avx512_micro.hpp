@@ -16,50 +16,63 @@ namespace i2a::controller::detail {
 namespace {
 
 // P panels (16 rows each) x B batch items of accumulators. Each weight vector is loaded once and used B times;
-// each broadcast activation is used P times.
+// each broadcast activation is used P times. The k range is cut into Op::kBlock blocks whose partial sums
+// are folded into fp32 totals (blocked summation for fp32/bf16, per-block activation scales for int8).
 template <class Op, int P, int B>
 inline void micro(const MatView& w, int panel0, const std::uint32_t* x, std::size_t xs, const float* xscale,
                   float* y, std::size_t ys) {
-    typename Op::Acc total[P][B], acc[P][B];
+    __m512 total[P][B];
+    typename Op::Acc acc[P][B];
+#pragma GCC unroll 8
     for (int p = 0; p < P; ++p)
-        for (int b = 0; b < B; ++b) total[p][b] = Op::zero();
+#pragma GCC unroll 8
+        for (int b = 0; b < B; ++b) total[p][b] = _mm512_setzero_ps();
     const std::size_t pstride = static_cast<std::size_t>(w.ksteps) * 64;
     const std::uint8_t* base = w.data + static_cast<std::size_t>(panel0) * pstride;
-    // Blocked summation (kAccumulateBlock steps per partial sum) keeps the fp32 rounding error of long rows
-    // within the reference tolerance at the cost of one add per block.
-    for (int k0 = 0; k0 < w.ksteps; k0 += kAccumulateBlock) {
-        const int k1 = k0 + kAccumulateBlock < w.ksteps ? k0 + kAccumulateBlock : w.ksteps;
+    const int nblocks = (w.ksteps + Op::kBlock - 1) / Op::kBlock;
+    for (int j = 0; j < nblocks; ++j) {
+        const int k0 = j * Op::kBlock;
+        const int k1 = k0 + Op::kBlock < w.ksteps ? k0 + Op::kBlock : w.ksteps;
+#pragma GCC unroll 8
         for (int p = 0; p < P; ++p)
+#pragma GCC unroll 8
             for (int b = 0; b < B; ++b) acc[p][b] = Op::zero();
-#pragma GCC unroll 2
         for (int k = k0; k < k1; ++k) {
             __m512i xv[B];
+#pragma GCC unroll 8
             for (int b = 0; b < B; ++b) xv[b] = _mm512_set1_epi32(static_cast<int>(x[b * xs + k]));
+#pragma GCC unroll 8
             for (int p = 0; p < P; ++p) {
                 const __m512i wv = _mm512_load_si512(reinterpret_cast<const void*>(base + p * pstride + k * 64));
+#pragma GCC unroll 8
                 for (int b = 0; b < B; ++b) acc[p][b] = Op::dot(acc[p][b], wv, xv[b]);
             }
         }
+#pragma GCC unroll 8
         for (int p = 0; p < P; ++p)
-            for (int b = 0; b < B; ++b) total[p][b] = Op::add(total[p][b], acc[p][b]);
+#pragma GCC unroll 8
+            for (int b = 0; b < B; ++b) total[p][b] = Op::fold(total[p][b], acc[p][b], w, panel0 + p, j, nblocks, xscale, b);
     }
+#pragma GCC unroll 8
     for (int p = 0; p < P; ++p) {
         const int row0 = (panel0 + p) * 16;
         const int left = w.rows - row0;
         const __mmask16 mask = left >= 16 ? static_cast<__mmask16>(0xffff) : static_cast<__mmask16>((1u << left) - 1u);
         const __m512 bias = _mm512_load_ps(w.bias + row0);
+#pragma GCC unroll 8
         for (int b = 0; b < B; ++b) {
-            const __m512 v = _mm512_add_ps(Op::finish(total[p][b], w, row0, xscale ? xscale[b] : 1.0f), bias);
+            const __m512 v = _mm512_add_ps(Op::finish(total[p][b], w, row0), bias);
             _mm512_mask_storeu_ps(y + b * ys + row0, mask, v);
         }
     }
 }
 
-// Panels [p_begin, p_end) for B items: big register blocks first, then smaller ones for the remainder.
+// Panels [p_begin, p_end) for B items: big register blocks first, then smaller ones for the remainder. P x B
+// stays at 8 accumulators (plus 8 block totals and B broadcasts) so that nothing spills from the 32 registers.
 template <class Op, int B>
 inline void panels_loop(const MatView& w, int p_begin, int p_end, const std::uint32_t* x, std::size_t xs,
                         const float* xscale, float* y, std::size_t ys) {
-    constexpr int P = B <= 2 ? 8 : (B <= 4 ? 4 : 2);
+    constexpr int P = B == 1 ? 8 : (B == 2 ? 4 : (B <= 4 ? 2 : 1));
     int p = p_begin;
     for (; p + P <= p_end; p += P) micro<Op, P, B>(w, p, x, xs, xscale, y, ys);
     if constexpr (P > 4) {
@@ -99,7 +112,8 @@ inline void matmul_driver(const MatView& w, const std::uint32_t* x, std::size_t 
         const int p_end = p + 2 < w.panels ? p + 2 : w.panels;
         for (int b = 0; b < batch; b += 8) {
             const int n = batch - b < 8 ? batch - b : 8;
-            chunk<Op>(w, p, p_end, x + b * xs, xs, xscale ? xscale + b : nullptr, n, y + b * ys, ys);
+            const float* sc = xscale ? xscale + static_cast<std::size_t>(b) * Op::scales_per_item(w.ksteps) : nullptr;
+            chunk<Op>(w, p, p_end, x + b * xs, xs, sc, n, y + b * ys, ys);
         }
     }
 }

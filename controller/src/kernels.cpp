@@ -57,33 +57,36 @@ int ksteps_for(Precision precision, int cols) noexcept {
 
 namespace {
 
-template <class Acc, class Dot, class Finish>
-void portable_matmul(const MatView& w, const std::uint32_t* x, std::size_t xs, const float* xscale, int batch,
-                     float* y, std::size_t ys, Dot dot, Finish finish) {
+// The same blocked structure as the AVX-512 kernel: per block, a partial sum per row, folded into an fp32 total.
+template <class Acc, class Dot, class Fold, class Finish>
+void portable_matmul(const MatView& w, const std::uint32_t* x, std::size_t xs, int block, int batch, float* y,
+                     std::size_t ys, Dot dot, Fold fold, Finish finish) {
+    const int nblocks = (w.ksteps + block - 1) / block;
     for (int p = 0; p < w.panels; ++p) {
         const std::uint8_t* panel = w.data + static_cast<std::size_t>(p) * w.ksteps * 64;
         const int row0 = p * 16;
         const int n = std::min(16, w.rows - row0);
         for (int b = 0; b < batch; ++b) {
-            Acc acc[16] = {};
-            for (int k0 = 0; k0 < w.ksteps; k0 += kAccumulateBlock) {
+            float total[16] = {};
+            for (int j = 0; j < nblocks; ++j) {
                 Acc part[16] = {};
-                for (int k = k0; k < std::min(w.ksteps, k0 + kAccumulateBlock); ++k) dot(part, panel + k * 64, x[b * xs + k]);
-                for (int i = 0; i < 16; ++i) acc[i] += part[i];
+                for (int k = j * block; k < std::min(w.ksteps, (j + 1) * block); ++k) dot(part, panel + k * 64, x[b * xs + k]);
+                for (int i = 0; i < 16; ++i) total[i] = fold(total[i], part[i], p, j, nblocks, b, i);
             }
-            for (int i = 0; i < n; ++i) {
-                y[b * ys + row0 + i] = finish(acc[i], row0 + i, xscale ? xscale[b] : 1.0f) + w.bias[row0 + i];
-            }
+            for (int i = 0; i < n; ++i) y[b * ys + row0 + i] = finish(total[i], row0 + i) + w.bias[row0 + i];
         }
     }
 }
 
+float add_fold(float total, float part, int, int, int, int, int) { return total + part; }
+float identity_finish(float total, int) { return total; }
+
 }  // namespace
 
-void matmul_f32_portable(const MatView& w, const std::uint32_t* x, std::size_t xs, const float* xscale, int batch,
-                         float* y, std::size_t ys) {
+void matmul_f32_portable(const MatView& w, const std::uint32_t* x, std::size_t xs, const float*, int batch, float* y,
+                         std::size_t ys) {
     portable_matmul<float>(
-        w, x, xs, xscale, batch, y, ys,
+        w, x, xs, kAccumulateBlock, batch, y, ys,
         [](float* acc, const std::uint8_t* wk, std::uint32_t word) {
             float xv;
             std::memcpy(&xv, &word, 4);
@@ -91,13 +94,13 @@ void matmul_f32_portable(const MatView& w, const std::uint32_t* x, std::size_t x
             std::memcpy(wv, wk, 64);
             for (int i = 0; i < 16; ++i) acc[i] += wv[i] * xv;
         },
-        [](float acc, int, float) { return acc; });
+        add_fold, identity_finish);
 }
 
-void matmul_bf16_portable(const MatView& w, const std::uint32_t* x, std::size_t xs, const float* xscale, int batch,
-                          float* y, std::size_t ys) {
+void matmul_bf16_portable(const MatView& w, const std::uint32_t* x, std::size_t xs, const float*, int batch, float* y,
+                          std::size_t ys) {
     portable_matmul<float>(
-        w, x, xs, xscale, batch, y, ys,
+        w, x, xs, kAccumulateBlock, batch, y, ys,
         [](float* acc, const std::uint8_t* wk, std::uint32_t word) {
             const float x0 = from_bf16(static_cast<std::uint16_t>(word & 0xffff));
             const float x1 = from_bf16(static_cast<std::uint16_t>(word >> 16));
@@ -105,13 +108,13 @@ void matmul_bf16_portable(const MatView& w, const std::uint32_t* x, std::size_t 
             std::memcpy(wv, wk, 64);
             for (int i = 0; i < 16; ++i) acc[i] += from_bf16(wv[2 * i]) * x0 + from_bf16(wv[2 * i + 1]) * x1;
         },
-        [](float acc, int, float) { return acc; });
+        add_fold, identity_finish);
 }
 
 void matmul_int8_portable(const MatView& w, const std::uint32_t* x, std::size_t xs, const float* xscale, int batch,
                           float* y, std::size_t ys) {
     portable_matmul<std::int32_t>(
-        w, x, xs, xscale, batch, y, ys,
+        w, x, xs, kInt8Block, batch, y, ys,
         [](std::int32_t* acc, const std::uint8_t* wk, std::uint32_t word) {
             std::int32_t xq[4];
             for (int j = 0; j < 4; ++j) xq[j] = static_cast<std::int32_t>((word >> (8 * j)) & 0xff);
@@ -119,9 +122,11 @@ void matmul_int8_portable(const MatView& w, const std::uint32_t* x, std::size_t 
                 for (int j = 0; j < 4; ++j) acc[i] += xq[j] * static_cast<std::int8_t>(wk[4 * i + j]);
             }
         },
-        [&w](std::int32_t acc, int row, float xsc) {
-            return static_cast<float>(acc - w.row_sum[row]) * w.scale[row] * xsc;
-        });
+        [&w, xscale](float total, std::int32_t part, int panel, int block, int nblocks, int b, int i) {
+            const std::int32_t rs = w.row_sum[(static_cast<std::size_t>(panel) * nblocks + block) * 16 + i];
+            return total + static_cast<float>(part - rs) * xscale[b * nblocks + block];
+        },
+        [&w](float total, int row) { return total * w.scale[row]; });
 }
 
 void prepare_f32_portable(const float* in, std::size_t in_stride, int cols, int batch, std::uint32_t* x,
@@ -143,17 +148,23 @@ void prepare_bf16_portable(const float* in, std::size_t in_stride, int cols, int
 
 void prepare_int8_portable(const float* in, std::size_t in_stride, int cols, int batch, std::uint32_t* x,
                            std::size_t xs, int ksteps, float* xscale) {
+    const int nblocks = int8_blocks(ksteps);
     for (int b = 0; b < batch; ++b) {
         const float* src = in + b * in_stride;
-        float amax = 0.0f;
-        for (int c = 0; c < cols; ++c) amax = std::max(amax, std::fabs(src[c]));
-        const float scale = amax > 0.0f ? amax / 127.0f : 1.0f;
-        const float inv = 1.0f / scale;
-        xscale[b] = scale;
         auto* dst = reinterpret_cast<std::uint8_t*>(x + b * xs);
-        for (int c = 0; c < ksteps * 4; ++c) {
-            const float q = c < cols ? std::nearbyint(src[c] * inv) : 0.0f;
-            dst[c] = static_cast<std::uint8_t>(static_cast<int>(std::clamp(q, -128.0f, 127.0f)) + 128);
+        for (int j = 0; j < nblocks; ++j) {
+            const int c0 = j * kInt8Block * 4;
+            const int e1 = std::min(c0 + kInt8Block * 4, ksteps * 4);
+            const int c1 = std::min(e1, cols);
+            float amax = 0.0f;
+            for (int c = c0; c < c1; ++c) amax = std::max(amax, std::fabs(src[c]));
+            const float scale = amax > 0.0f ? amax / 127.0f : 1.0f;
+            const float inv = 1.0f / scale;
+            xscale[b * nblocks + j] = scale;
+            for (int c = c0; c < e1; ++c) {
+                const float q = c < cols ? std::nearbyint(src[c] * inv) : 0.0f;
+                dst[c] = static_cast<std::uint8_t>(static_cast<int>(std::clamp(q, -128.0f, 127.0f)) + 128);
+            }
         }
     }
 }
@@ -179,24 +190,25 @@ PackedMatrix::PackedMatrix(const float* w, int rows, int cols, std::size_t row_s
             for (int c = 0; c < cols; ++c) panel[(c / 2) * 32 + (r % 16) * 2 + c % 2] = to_bf16(weight(r, c));
         }
         break;
-    case Precision::int8:
+    case Precision::int8: {
+        const int nblocks = int8_blocks(ksteps_);
         scale_.assign(static_cast<std::size_t>(panels_) * 16, 0.0f);
-        row_sum_.assign(static_cast<std::size_t>(panels_) * 16, 0);
+        row_sum_.assign(static_cast<std::size_t>(panels_) * nblocks * 16, 0);
         for (int r = 0; r < rows; ++r) {
             float amax = 0.0f;
             for (int c = 0; c < cols; ++c) amax = std::max(amax, std::fabs(weight(r, c)));
             const float scale = amax > 0.0f ? amax / 127.0f : 1.0f;
             scale_[r] = scale;
             auto* panel = reinterpret_cast<std::int8_t*>(data_.data() + (r / 16) * pstride);
-            std::int32_t sum = 0;
             for (int c = 0; c < cols; ++c) {
                 const auto q = static_cast<std::int8_t>(std::clamp(std::nearbyint(weight(r, c) / scale), -127.0f, 127.0f));
                 panel[(c / 4) * 64 + (r % 16) * 4 + c % 4] = q;
-                sum += q;
+                // VPDPBUSD sees activations as q + 128: each block's sum removes 128 * sum(weights) exactly.
+                row_sum_[((r / 16) * static_cast<std::size_t>(nblocks) + c / (4 * kInt8Block)) * 16 + r % 16] += 128 * q;
             }
-            row_sum_[r] = 128 * sum;
         }
         break;
+    }
     }
     const CpuKernels& cpu = cpu_kernels();
     switch (precision) {

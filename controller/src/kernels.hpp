@@ -61,11 +61,13 @@ public:
     int ksteps() const noexcept { return ksteps_; }
     Precision precision() const noexcept { return precision_; }
     bool simd() const noexcept { return simd_; }
+    /// Activation scales per batch item that prepare() writes (int8: one per block; otherwise 1, unused).
+    int scale_stride() const noexcept { return precision_ == Precision::int8 ? int8_blocks(ksteps_) : 1; }
     /// Bytes a product reads: packed weights, bias and int8 scales.
     std::size_t bytes() const noexcept;
     std::uint64_t macs() const noexcept { return static_cast<std::uint64_t>(rows_) * static_cast<std::uint64_t>(cols_); }
 
-    /// Converts `batch` input rows into activation words (`xs` words per row) and scales.
+    /// Converts `batch` input rows into activation words (`xs` words per row) and scales (scale_stride() per row).
     void prepare(const float* in, std::size_t in_stride, int batch, std::uint32_t* x, std::size_t xs,
                  float* xscale) const noexcept {
         prepare_(in, in_stride, cols_, batch, x, xs, ksteps_, xscale);

@@ -50,8 +50,12 @@ struct Packer {
     const Weights& w;
     ModelOptions options;
     int max_ksteps = 0;
+    int max_scale_stride = 1;
 
-    void track(const PackedMatrix& m) { max_ksteps = std::max(max_ksteps, m.ksteps()); }
+    void track(const PackedMatrix& m) {
+        max_ksteps = std::max(max_ksteps, m.ksteps());
+        max_scale_stride = std::max(max_scale_stride, m.scale_stride());
+    }
 
     AlignedVector<float> norm_of(const detail::LayerSpec& l) {
         return l.norm ? copy_of(w.at(l.name + ".norm.scale")) : AlignedVector<float>{};
@@ -116,6 +120,7 @@ std::shared_ptr<const Model> Model::create(const HyperParams& hp, const Weights&
             const std::size_t pixels = static_cast<std::size_t>(c.out_width()) * c.out_height();
             impl->max_conv_words = std::max(impl->max_conv_words, pixels * c.matrix.ksteps());
             impl->max_conv_cols = std::max(impl->max_conv_cols, pixels * c.matrix.cols());
+            impl->max_conv_scales = std::max(impl->max_conv_scales, pixels * c.matrix.scale_stride());
             impl->max_fmap = std::max({impl->max_fmap, pixels * c.out_channels,
                                        static_cast<std::size_t>(img_w) * img_h * c.in_channels});
             img_w /= 2;
@@ -137,6 +142,7 @@ std::shared_ptr<const Model> Model::create(const HyperParams& hp, const Weights&
         else throw Error("controller: layer '" + n + "' has no place in the model");
     }
     impl->max_ksteps = pk.max_ksteps;
+    impl->max_scale_stride = pk.max_scale_stride;
     const bool simd = impl->lang_proj.matrix.simd();
     impl->kernel_name = simd ? (options.precision == Precision::int8   ? "avx512-vnni"
                                 : options.precision == Precision::bf16 ? "avx512-bf16"

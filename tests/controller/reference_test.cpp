@@ -28,6 +28,7 @@ TEST_P(ReferenceStep, MatchesPlainLoops) {
     mo.precision = Precision::fp32;
     ControllerOptions co;
     co.greedy = true;
+    co.latent_mode = true;
     co.compute_value = true;
     co.stop_threshold = 1.0f;  // never reached (p_stop < 1), so the instruction stays in force
     Controller ctl(Model::create(hp, w, mo), co);
@@ -73,7 +74,7 @@ TEST_P(ReferenceLayers, EveryLayerShape) {
         for (bool simd : {true, false}) {
             const detail::PackedMatrix m(wt.data(), rows, cols, cols, bias.data(), Precision::fp32, simd);
             std::vector<std::uint32_t> words(static_cast<std::size_t>(batch) * m.ksteps());
-            std::vector<float> scales(batch), y(static_cast<std::size_t>(batch) * rows);
+            std::vector<float> scales(static_cast<std::size_t>(batch) * m.scale_stride()), y(static_cast<std::size_t>(batch) * rows);
             m.prepare(x.data(), cols, batch, words.data(), m.ksteps(), scales.data());
             m.multiply(words.data(), m.ksteps(), scales.data(), batch, y.data(), rows);
             std::vector<double> ref(y.size());

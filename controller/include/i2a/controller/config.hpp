@@ -11,7 +11,8 @@
 //     temperature: 0.8
 //     stop_threshold: 0.5
 //     strict: false
-//     greedy: false
+//     greedy: false              # argmax actions
+//     latent_mode: false         # most likely latent classes instead of posterior samples
 //     noop_action: 0
 //     value: false               # also compute the value head
 //     seed: 1                    # sampling seed

@@ -69,7 +69,8 @@ struct ControllerOptions {
     float temperature = 0.8f;    ///< tau in softmax(logits / tau) for discrete actions
     float stop_threshold = 0.5f; ///< p_stop at or above this completes the instruction in force
     bool strict = false;         ///< without an instruction in force, emit the no-op action
-    bool greedy = false;         ///< argmax latents and actions (mean for continuous) instead of sampling
+    bool greedy = false;         ///< argmax discrete actions and mean continuous actions instead of sampling
+    bool latent_mode = false;    ///< each latent takes its most likely class instead of a posterior sample
     bool compute_value = false;  ///< also run the value head and fill StepResult::value
     std::int32_t noop_action = 0;///< discrete index of the no-op (continuous no-op is the zero vector)
     std::uint64_t seed = 1;      ///< sampling seed; each agent derives its own stream from it

@@ -1,0 +1,256 @@
+// The controller benchmark: rows of (preset, precision, batch) with their roofline bound.
+#include "controller_bench.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <memory>
+#include <ostream>
+#include <random>
+#include <sstream>
+
+#include "i2a/controller/controller.hpp"
+#include "i2a/controller/language_encoder.hpp"
+#include "i2a/core/error.hpp"
+#include "machine_peaks.hpp"
+
+namespace i2a::bench {
+
+namespace ctl = i2a::controller;
+
+namespace {
+
+constexpr int kRepeats = 5;
+// The environment a benchmark model is sized for: 64 vector features, 18 discrete actions (Atari's full set).
+constexpr int kObsDim = 64;
+constexpr int kActions = 18;
+
+double now() { return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count(); }
+
+double median(std::vector<double> v) {
+    std::sort(v.begin(), v.end());
+    const std::size_t n = v.size();
+    return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+bool has_avx512(const char* extra) {
+#if defined(I2A_BENCH_AVX512) && defined(__x86_64__)
+    __builtin_cpu_init();
+    const bool base = __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("fma");
+    if (!base) return false;
+    if (extra == nullptr) return true;
+    return std::string(extra) == "bf16" ? __builtin_cpu_supports("avx512bf16") : __builtin_cpu_supports("avx512vnni");
+#else
+    (void)extra;
+    return false;
+#endif
+}
+
+// Triad bandwidth in GB/s over three arrays totalling `bytes` (at least 48 KiB), median of kRepeats.
+double triad_gbps(std::size_t bytes) {
+    detail::TriadFn fn = detail::triad_portable;
+#if defined(I2A_BENCH_AVX512)
+    if (has_avx512(nullptr)) fn = detail::triad_avx512;
+#endif
+    const std::size_t n = std::max<std::size_t>(4096, bytes / 12 / 16 * 16);
+    struct Free {
+        void operator()(float* p) const { std::free(p); }
+    };
+    auto alloc = [n] { return std::unique_ptr<float, Free>(static_cast<float*>(std::aligned_alloc(64, n * 4))); };
+    auto a = alloc(), b = alloc(), c = alloc();
+    std::fill_n(a.get(), n, 0.0f);
+    std::fill_n(b.get(), n, 1.0f);
+    std::fill_n(c.get(), n, 2.0f);
+    // Enough passes for ~20 ms per repeat.
+    fn(a.get(), b.get(), c.get(), n, 1);
+    const double one = std::max(1e-7, fn(a.get(), b.get(), c.get(), n, 1));
+    const int reps = std::max(1, static_cast<int>(0.02 / one));
+    std::vector<double> gbps;
+    for (int r = 0; r < kRepeats; ++r) {
+        const double t = fn(a.get(), b.get(), c.get(), n, reps);
+        gbps.push_back(12.0 * static_cast<double>(n) * reps / t / 1e9);
+    }
+    return median(gbps);
+}
+
+double peak_gops(detail::PeakFn fn) {
+    fn(100000);
+    std::vector<double> v;
+    for (int r = 0; r < kRepeats; ++r) v.push_back(fn(2000000) / 1e9);
+    return median(v);
+}
+
+struct Peaks {
+    double fp32 = 0.0, bf16 = 0.0, int8 = 0.0;
+    std::string fp32_kind = "portable", bf16_kind = "fp32-fma", int8_kind = "fp32-fma";
+};
+
+Peaks measure_peaks() {
+    Peaks p;
+    p.fp32 = peak_gops(detail::fma_peak_portable);
+#if defined(I2A_BENCH_AVX512)
+    if (has_avx512(nullptr)) p.fp32 = peak_gops(detail::fma_peak_avx512), p.fp32_kind = "avx512-fma";
+    p.bf16 = p.fp32;
+    p.int8 = p.fp32;
+    if (has_avx512("bf16")) p.bf16 = peak_gops(detail::bf16_peak_avx512), p.bf16_kind = "avx512-bf16-dot";
+    if (has_avx512("vnni")) p.int8 = peak_gops(detail::vnni_peak_avx512), p.int8_kind = "avx512-vnni-dot";
+#else
+    p.bf16 = p.int8 = p.fp32;
+#endif
+    return p;
+}
+
+ctl::HyperParams bench_sizes(const std::string& preset) {
+    ctl::HyperParams hp = ctl::hparams_preset(preset);
+    hp.obs_dim = kObsDim;
+    hp.discrete_actions = kActions;
+    return hp;
+}
+
+struct Timing {
+    double ms_per_step;
+    std::vector<double> repeats_ms;
+};
+
+Timing time_steps(ctl::Controller& c, const std::vector<ctl::Observation>& obs, const std::vector<ctl::Setpoint>& sps,
+                  double seconds) {
+    std::vector<ctl::StepResult> out(obs.size());
+    auto step = [&] {
+        if (c.step_batch(obs.data(), sps.data(), out.data(), obs.size()) != ctl::StepStatus::ok) {
+            throw Error("bench: a controller step was refused");
+        }
+    };
+    const double w0 = now();
+    int warm = 0;
+    while (warm < 5 || now() - w0 < 0.05 * seconds) step(), ++warm;
+    const double per = (now() - w0) / warm;
+    const long n = std::max(3L, static_cast<long>(seconds / kRepeats / per));
+    Timing t{};
+    for (int r = 0; r < kRepeats; ++r) {
+        const double t0 = now();
+        for (long i = 0; i < n; ++i) step();
+        t.repeats_ms.push_back((now() - t0) / static_cast<double>(n) * 1e3);
+    }
+    t.ms_per_step = median(t.repeats_ms);
+    return t;
+}
+
+}  // namespace
+
+nlohmann::json run_controller_bench(const ControllerBenchOptions& options, std::ostream* progress) {
+    const std::vector<std::string> presets =
+        options.presets.empty() ? std::vector<std::string>{"size1m", "size12m", "size25m", "size50m"} : options.presets;
+    const std::vector<std::string> precisions =
+        options.precisions.empty() ? std::vector<std::string>{"fp32", "bf16", "int8"} : options.precisions;
+    const std::vector<int> batches = options.batches.empty() ? std::vector<int>{1, 8} : options.batches;
+    for (const auto& p : presets) (void)ctl::hparams_preset(p);
+    for (const auto& p : precisions) (void)ctl::parse_precision(p);
+    for (int b : batches) {
+        if (b < 1 || b > 64) throw Error("bench controller: batch " + std::to_string(b) + " is outside [1, 64]");
+    }
+    if (!(options.seconds_per_row > 0.0)) throw Error("bench controller: seconds per row must be positive");
+
+    const Peaks peaks = measure_peaks();
+    nlohmann::json result;
+    result["peak_gflops"] = peaks.fp32;
+    result["peak_kind"] = peaks.fp32_kind;
+    result["peak_gflops_bf16_dot"] = peaks.bf16;
+    result["peak_gops_int8_dot"] = peaks.int8;
+    result["threads"] = 1;
+    result["observation_dim"] = kObsDim;
+    result["discrete_actions"] = kActions;
+    result["value_head"] = false;
+    result["bound_note"] =
+        "bound_ms = max(weight_bytes / bandwidth, flops / peak); the bandwidth is a STREAM triad over a working set "
+        "of weight_bytes, measured just before the row; the peak is that of the arithmetic the kernel uses "
+        "(fp32 FMA, bf16 dot product or int8 dot product).";
+    result["rows"] = nlohmann::json::array();
+    double largest_ws = 0.0;
+
+    ctl::HashingEncoder encoder;
+    for (const auto& preset : presets) {
+        const ctl::HyperParams hp = bench_sizes(preset);
+        const ctl::Weights weights = ctl::Weights::random(hp, options.seed);
+        for (const auto& precision_name : precisions) {
+            ctl::ModelOptions mo;
+            mo.precision = ctl::parse_precision(precision_name);
+            const auto model = ctl::Model::create(hp, weights, mo);
+            const std::size_t bytes = model->step_weight_bytes(false);
+            const double bw = triad_gbps(bytes);
+            if (static_cast<double>(bytes) >= largest_ws) {
+                largest_ws = static_cast<double>(bytes);
+                result["bandwidth_gbps"] = bw;
+                result["bandwidth_working_set_bytes"] = bytes;
+            }
+            const double peak = mo.precision == ctl::Precision::fp32   ? peaks.fp32
+                                : mo.precision == ctl::Precision::bf16 ? peaks.bf16
+                                                                       : peaks.int8;
+            for (int batch : batches) {
+                ctl::ControllerOptions co;
+                co.seed = options.seed;
+                ctl::Controller c(model, co, static_cast<std::size_t>(batch));
+                std::mt19937_64 gen(options.seed + static_cast<std::uint64_t>(batch));
+                std::normal_distribution<float> nd(0.0f, 1.0f);
+                std::vector<std::vector<float>> features(batch, std::vector<float>(kObsDim));
+                std::vector<ctl::Observation> obs(batch);
+                std::vector<ctl::Setpoint> sps(batch);
+                for (int b = 0; b < batch; ++b) {
+                    for (auto& v : features[b]) v = nd(gen);
+                    obs[b].features = features[b].data();
+                    obs[b].size = features[b].size();
+                    ctl::InstructionEncoder ie(encoder);
+                    if (!ie.update(static_cast<std::uint64_t>(b + 1), "pick up the key and open the door").ok()) {
+                        throw Error("bench controller: the hashing encoder failed");
+                    }
+                    sps[b] = ie.setpoint();
+                }
+                const Timing t = time_steps(c, obs, sps, options.seconds_per_row);
+                const double flops = static_cast<double>(model->step_flops(false)) * batch;
+                const double bound_ms = std::max(static_cast<double>(bytes) / (bw * 1e9), flops / (peak * 1e9)) * 1e3;
+                nlohmann::json row = {{"preset", preset},
+                                      {"precision", precision_name},
+                                      {"batch", batch},
+                                      {"kernel", model->kernel_name()},
+                                      {"ms_per_step", t.ms_per_step},
+                                      {"steps_per_s", batch * 1e3 / t.ms_per_step},
+                                      {"weight_bytes", bytes},
+                                      {"flops", flops},
+                                      {"bandwidth_gbps", bw},
+                                      {"peak_gflops", peak},
+                                      {"bound_ms", bound_ms},
+                                      {"ratio_to_bound", t.ms_per_step / bound_ms},
+                                      {"repeats_ms", t.repeats_ms}};
+                if (progress) *progress << format_controller_bench({{"rows", {row}}}) << std::flush;
+                result["rows"].push_back(std::move(row));
+            }
+        }
+    }
+    return result;
+}
+
+std::string format_controller_bench(const nlohmann::json& result) {
+    std::ostringstream out;
+    char line[256];
+    if (result.contains("bandwidth_gbps")) {
+        std::snprintf(line, sizeof line, "bandwidth %.1f GB/s (triad, %.1f MB), fp32 FMA peak %.1f GFLOP/s, bf16 dot %.1f, int8 dot %.1f GOP/s\n",
+                      result.value("bandwidth_gbps", 0.0), result.value("bandwidth_working_set_bytes", 0.0) / 1e6,
+                      result.value("peak_gflops", 0.0), result.value("peak_gflops_bf16_dot", 0.0),
+                      result.value("peak_gops_int8_dot", 0.0));
+        out << line;
+        std::snprintf(line, sizeof line, "%-8s %-5s %5s %10s %10s %10s %10s %8s %8s %6s\n", "preset", "prec", "batch",
+                      "ms/step", "steps/s", "MB", "MFLOP", "GB/s", "bound", "ratio");
+        out << line;
+    }
+    for (const auto& r : result.value("rows", nlohmann::json::array())) {
+        std::snprintf(line, sizeof line, "%-8s %-5s %5d %10.4f %10.0f %10.2f %10.2f %8.1f %8.4f %6.2f\n",
+                      r.value("preset", "").c_str(), r.value("precision", "").c_str(), r.value("batch", 0),
+                      r.value("ms_per_step", 0.0), r.value("steps_per_s", 0.0), r.value("weight_bytes", 0.0) / 1e6,
+                      r.value("flops", 0.0) / 1e6, r.value("bandwidth_gbps", 0.0), r.value("bound_ms", 0.0),
+                      r.value("ratio_to_bound", 0.0));
+        out << line;
+    }
+    return out.str();
+}
+
+}  // namespace i2a::bench

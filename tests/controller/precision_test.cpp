@@ -1,0 +1,143 @@
+// bf16 and int8 weights stay close to fp32 and choose the same greedy actions; the AVX-512 and portable
+// kernels agree.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <set>
+
+#include "i2a/controller/controller.hpp"
+#include "kernels.hpp"
+#include "reference_model.hpp"
+#include "test_support.hpp"
+
+namespace i2a::controller::test {
+namespace {
+
+// Tolerances stated in controller/README.md: normalised error of h_t after one step and |delta p_stop|.
+struct Tolerance {
+    Precision precision;
+    double h_error;
+    double p_stop;
+};
+
+class ReducedPrecision : public ::testing::TestWithParam<Tolerance> {};
+
+// A fixed test set: 96 agents, one step each from a fresh episode with an instruction, greedy actions and
+// latent modes. Outputs are compared where fp32 is not at a decision boundary: the plain-loop reference (equal
+// to fp32 within 1e-6) gives each input's action-logit margin and latent-probability margins, and inputs
+// within 0.1 of an action tie or 0.02 of a latent tie are left out (any precision may flip a tie).
+TEST_P(ReducedPrecision, CloseToFp32AndSameGreedyActions) {
+    const Tolerance tol = GetParam();
+    const HyperParams hp = sizes("size1m", 32, 8, 0);
+    Weights w = perturbed_weights(hp, 21);
+    for (float& v : w.at("rssm.post.out.weight").data) v *= 12.0f;  // trained-like confident posteriors
+    for (float& v : w.at("actor.out.weight").data) v *= 4.0f;
+    ControllerOptions co;
+    co.greedy = true;
+    co.latent_mode = true;
+    co.stop_threshold = 1.0f;
+    constexpr int n = 96;
+    ModelOptions reduced;
+    reduced.precision = tol.precision;
+    Controller a(Model::create(hp, w, ModelOptions{}), co, n);
+    Controller b(Model::create(hp, w, reduced), co, n);
+    const auto obs = observations(hp.obs_dim, n, 5);
+    std::vector<Observation> views;
+    std::vector<Setpoint> sps;
+    for (int i = 0; i < n; ++i) {
+        views.push_back(view(obs[i]));
+        sps.push_back(instruction(1, hp.embed_dim, 100 + i));
+    }
+    std::vector<StepResult> ra(n), rb(n);
+    ASSERT_EQ(a.step_batch(views.data(), sps.data(), ra.data(), n), StepStatus::ok);
+    ASSERT_EQ(b.step_batch(views.data(), sps.data(), rb.data(), n), StepStatus::ok);
+    double worst_h = 0.0, worst_p = 0.0;
+    int kept = 0, same = 0;
+    std::set<int> distinct;
+    for (int i = 0; i < n; ++i) {
+        worst_h = std::max(worst_h, normalised_error(b.deter_state(i), a.deter_state(i), hp.deter));
+        ReferenceModel ref(hp, w);
+        const auto out = ref.step(obs[i], nullptr, sps[i].embedding.data());
+        ASSERT_EQ(out.action, ra[i].action.discrete) << "fp32 and the reference disagree";
+        std::vector<double> logits(out.actor.begin(), out.actor.begin() + hp.discrete_actions);
+        std::sort(logits.rbegin(), logits.rend());
+        double latent_margin = 1.0;
+        for (int s = 0; s < hp.stoch; ++s) {
+            std::vector<double> p(out.post_probs.begin() + s * hp.classes, out.post_probs.begin() + (s + 1) * hp.classes);
+            std::sort(p.rbegin(), p.rend());
+            latent_margin = std::min(latent_margin, p[0] - p[1]);
+        }
+        if (logits[0] - logits[1] < 0.1 || latent_margin < 0.02) continue;
+        ++kept;
+        worst_p = std::max(worst_p, static_cast<double>(std::fabs(ra[i].p_stop - rb[i].p_stop)));
+        same += ra[i].action.discrete == rb[i].action.discrete;
+        distinct.insert(ra[i].action.discrete);
+    }
+    std::printf("%s: worst normalised h error %.2e, worst |p_stop delta| %.2e, %d of %d inputs away from ties\n",
+                to_string(tol.precision), worst_h, worst_p, kept, n);
+    EXPECT_GE(kept, n / 2) << "too few inputs away from ties";
+    EXPECT_GE(distinct.size(), 3u) << "the test set should exercise several actions";
+    EXPECT_LT(worst_h, tol.h_error);
+    EXPECT_LT(worst_p, tol.p_stop);
+    EXPECT_EQ(same, kept) << "greedy actions differing from fp32: " << kept - same;
+}
+
+INSTANTIATE_TEST_SUITE_P(Precisions, ReducedPrecision,
+                         ::testing::Values(Tolerance{Precision::bf16, 2e-2, 3e-2}, Tolerance{Precision::int8, 5e-2, 5e-2}),
+                         [](const auto& p) { return std::string(to_string(p.param.precision)); });
+
+// Each precision's AVX-512 kernel against its portable kernel on odd shapes and batches (padding, masks, the
+// batch > 8 path). int8 accumulates exactly in both; fp32/bf16 differ only in summation order.
+TEST(Kernels, SimdMatchesPortable) {
+    std::mt19937_64 gen(3);
+    std::normal_distribution<float> nd(0.0f, 1.0f);
+    for (Precision p : {Precision::fp32, Precision::bf16, Precision::int8}) {
+        for (auto [rows, cols, batch] : {std::tuple{1, 1, 1}, std::tuple{17, 3, 2}, std::tuple{33, 130, 5},
+                                         std::tuple{200, 77, 8}, std::tuple{48, 300, 11}, std::tuple{129, 64, 20}}) {
+            std::vector<float> wt(static_cast<std::size_t>(rows) * cols), bias(rows), x(static_cast<std::size_t>(batch) * cols);
+            for (auto& v : wt) v = nd(gen);
+            for (auto& v : bias) v = nd(gen);
+            for (auto& v : x) v = nd(gen);
+            std::vector<float> y[2];
+            for (int simd = 0; simd < 2; ++simd) {
+                const detail::PackedMatrix m(wt.data(), rows, cols, cols, bias.data(), p, simd == 1);
+                std::vector<std::uint32_t> words(static_cast<std::size_t>(batch) * m.ksteps());
+                std::vector<float> scales(static_cast<std::size_t>(batch) * m.scale_stride());
+                // Outputs beyond `rows` in each item's stride must stay untouched (masked stores).
+                y[simd].assign(static_cast<std::size_t>(batch) * (rows + 3), 7.0f);
+                m.prepare(x.data(), cols, batch, words.data(), m.ksteps(), scales.data());
+                m.multiply(words.data(), m.ksteps(), scales.data(), batch, y[simd].data(), rows + 3);
+            }
+            const std::string what = std::string(to_string(p)) + " " + std::to_string(rows) + "x" +
+                                     std::to_string(cols) + " batch " + std::to_string(batch);
+            EXPECT_LT(normalised_error(y[1], y[0], y[0].size()), 1e-6) << what;
+            for (int b = 0; b < batch; ++b)
+                for (int k = 0; k < 3; ++k) EXPECT_EQ(y[1][b * (rows + 3) + rows + k], 7.0f) << what;
+        }
+    }
+}
+
+// Quantised products stay within the error their storage implies.
+TEST(Kernels, QuantisationError) {
+    std::mt19937_64 gen(4);
+    std::normal_distribution<float> nd(0.0f, 1.0f);
+    const int rows = 64, cols = 512;
+    std::vector<float> wt(static_cast<std::size_t>(rows) * cols), x(cols);
+    for (auto& v : wt) v = nd(gen);
+    for (auto& v : x) v = nd(gen);
+    std::vector<double> ref(rows);
+    for (int r = 0; r < rows; ++r)
+        for (int c = 0; c < cols; ++c) ref[r] += static_cast<double>(wt[static_cast<std::size_t>(r) * cols + c]) * x[c];
+    for (auto [p, limit] : {std::pair{Precision::bf16, 1e-2}, std::pair{Precision::int8, 3e-2}}) {
+        const detail::PackedMatrix m(wt.data(), rows, cols, cols, nullptr, p, true);
+        std::vector<std::uint32_t> words(m.ksteps());
+        std::vector<float> scales(m.scale_stride()), y(rows);
+        m.prepare(x.data(), cols, 1, words.data(), m.ksteps(), scales.data());
+        m.multiply(words.data(), m.ksteps(), scales.data(), 1, y.data(), rows);
+        EXPECT_LT(normalised_error(y, ref, rows), limit) << to_string(p);
+        EXPECT_GT(normalised_error(y, ref, rows), 1e-5) << to_string(p) << " should not be exact";
+    }
+}
+
+}  // namespace
+}  // namespace i2a::controller::test
