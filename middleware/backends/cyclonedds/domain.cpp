@@ -28,6 +28,8 @@ Registry& registry() {
 
 // Cyclone reports why it refused a configuration only in its log. While a domain is created, a
 // sink collects the errors for the exception and still prints everything as the default sink does.
+// It takes every error of that moment: configuration errors do not carry the id of the domain
+// being created, so they cannot be told from another domain's by that.
 class LogCapture {
 public:
     LogCapture() { dds_set_log_sink(&LogCapture::sink, this); }
