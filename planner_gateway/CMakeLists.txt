@@ -8,10 +8,13 @@ find_library(I2A_OPENCV_IMGCODECS opencv_imgcodecs REQUIRED)
 
 add_library(i2a_planner_gateway
   src/basic_planners.cpp
+  src/commands.cpp
   src/config_yaml.cpp
   src/context_text.cpp
+  src/doctor.cpp
   src/engine.cpp
   src/factory.cpp
+  src/gateway.cpp
   src/http_client.cpp
   src/image_encoding.cpp
   src/openai_planner.cpp

@@ -88,6 +88,7 @@ struct PlannerEngine::Impl {
     bool emit_pending = false;
     EmitReason emit_reason = EmitReason::First;
     std::uint64_t pending_stop_step = 0;
+    Clock::time_point stop_received_at{};
     std::uint64_t draft_generation = 0;  // bumped when the planner's draft may have changed
     std::uint64_t attempted_generation = ~0ull;
     Clock::time_point attempted_at{};
@@ -209,9 +210,15 @@ struct PlannerEngine::Impl {
         }
     }
 
+    bool waiting_for_stop_observation() const {
+        return emit_reason == EmitReason::Stop && (!latest || latest->step < pending_stop_step) &&
+               Clock::now() - stop_received_at < options.stop_observation_grace;
+    }
+
     bool emit_due() const {
         if (stopping) return true;
         if (!emit_pending) return false;
+        if (waiting_for_stop_observation()) return false;
         if (draft_generation != attempted_generation) return true;
         // Time-based as well: in offline (blocking) mode no new observation comes until an
         // instruction does, so waiting for one would deadlock the agent.
@@ -227,7 +234,8 @@ struct PlannerEngine::Impl {
                 std::unique_lock<std::mutex> lock(mutex);
                 while (!emit_due()) {
                     if (emit_pending) {
-                        changed.wait_for(lock, options.emit_retry_interval);
+                        changed.wait_for(lock, waiting_for_stop_observation() ? options.stop_observation_grace
+                                                                              : options.emit_retry_interval);
                     } else {
                         changed.wait(lock);
                     }
@@ -379,6 +387,7 @@ void PlannerEngine::post_stop_event(const msg::StopEvent& stop) {
     if (m.options.mode.kind != InstructionMode::Kind::FixedCadence) {
         m.request_emit(EmitReason::Stop);
         m.pending_stop_step = stop.step;
+        m.stop_received_at = Clock::now();
     }
     m.changed.notify_all();
 }

@@ -20,3 +20,19 @@ i2a_add_test(test_planner_config LABEL unit
 i2a_add_test(test_planner_basic LABEL unit
   SOURCES test_basic_planners.cpp
   LIBRARIES i2a::planner_gateway)
+
+i2a_add_test(test_planner_doctor LABEL integration
+  SOURCES test_doctor.cpp
+  LIBRARIES i2a::planner_gateway i2a_pg_chat_server nlohmann_json::nlohmann_json)
+
+# The gateway over real DDS, once per compiled-in vendor (I2A_TEST_VENDOR selects it).
+add_executable(test_planner_gateway_dds test_gateway_dds.cpp)
+target_link_libraries(test_planner_gateway_dds PRIVATE GTest::gtest GTest::gtest_main i2a::planner_gateway)
+i2a_target_warnings(test_planner_gateway_dds)
+get_property(pg_backends GLOBAL PROPERTY I2A_BACKENDS)
+foreach(vendor ${pg_backends})
+  gtest_discover_tests(test_planner_gateway_dds
+    TEST_PREFIX "${vendor}."
+    PROPERTIES LABELS integration ENVIRONMENT "I2A_TEST_VENDOR=${vendor}" TIMEOUT 120
+    DISCOVERY_TIMEOUT 60)
+endforeach()

@@ -156,6 +156,19 @@ TEST(PlannerEngine, FirstObservationGetsTheFirstInstructionAndStopEventsTheNext)
     EXPECT_EQ(h.engine->last_instruction_id(), 2u);
 }
 
+TEST(PlannerEngine, AStopEventWaitsForTheObservationItBelongsTo) {
+    EngineOptions o;
+    o.stop_observation_grace = 20s;  // the observation is posted right after; the grace only bounds a loss
+    Harness h(o);
+    h.observe(0);
+    ASSERT_TRUE(h.engine->wait_for_instructions(1, 10s));
+    h.stop_event(1, 5);  // arrives before the observation of step 5 (the topics are not ordered)
+    h.observe(5);
+    ASSERT_TRUE(h.engine->wait_for_instructions(2, 10s));
+    EXPECT_EQ(h.issued()[1].issued_step, 5u);
+    EXPECT_EQ(h.fake->emit_contexts.back().step, 5u);
+}
+
 TEST(PlannerEngine, FixedCadenceIssuesEveryKSteps) {
     EngineOptions o;
     o.mode.kind = InstructionMode::Kind::FixedCadence;
@@ -297,6 +310,46 @@ TEST(PlannerEngine, AnEmitWithNothingToIssueIsRetriedAndTheOldInstructionStays) 
     EXPECT_GE(h.engine->metrics().emits_without_instruction, 1u);
     h.engine->stop();
     h.engine->stop();  // idempotent
+}
+
+}  // namespace
+}  // namespace i2a::planner
+
+#include "i2a/planner_gateway/gateway.hpp"
+
+namespace i2a::planner {
+namespace {
+
+TEST(ChatRoutes, FollowTheChatModes) {
+    ChatConfig chat;
+    chat.room = "kitchen";
+    const std::vector<std::string> agents = {"a", "b", "c"};
+    EXPECT_FALSE(chat_routes(chat, agents, "a").enabled);
+
+    chat.mode = ChatConfig::Mode::Decentralised;
+    ChatRoutes r = chat_routes(chat, agents, "b");
+    EXPECT_EQ(r.read_partitions, (std::vector<std::string>{"kitchen/to/b", "kitchen/all"}));
+    EXPECT_EQ(r.peers, (std::vector<std::string>{"a", "c"}));
+    EXPECT_TRUE(r.may_broadcast);
+    EXPECT_EQ(r.write_partitions, (std::map<std::string, std::string>{
+                                      {"@all", "kitchen/all"}, {"a", "kitchen/to/a"}, {"c", "kitchen/to/c"}}));
+
+    chat.mode = ChatConfig::Mode::Centralised;
+    chat.hub = "a";
+    r = chat_routes(chat, agents, "a");
+    EXPECT_EQ(r.peers, (std::vector<std::string>{"b", "c"}));
+    EXPECT_TRUE(r.may_broadcast);
+    EXPECT_EQ(r.write_partitions.size(), 3u);
+    r = chat_routes(chat, agents, "b");  // a spoke: hears the hub, has no writer at all
+    EXPECT_TRUE(r.enabled);
+    EXPECT_EQ(r.read_partitions, (std::vector<std::string>{"kitchen/to/b", "kitchen/all"}));
+    EXPECT_TRUE(r.write_partitions.empty());
+    EXPECT_TRUE(r.peers.empty());
+    EXPECT_FALSE(r.may_broadcast);
+    chat.replies = true;
+    r = chat_routes(chat, agents, "b");  // replies on: one writer, to the hub only
+    EXPECT_EQ(r.write_partitions, (std::map<std::string, std::string>{{"a", "kitchen/to/a"}}));
+    EXPECT_EQ(r.peers, (std::vector<std::string>{"a"}));
 }
 
 }  // namespace

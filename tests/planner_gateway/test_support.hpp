@@ -7,6 +7,8 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <functional>
+#include <thread>
 #include <memory>
 #include <random>
 #include <string>
@@ -64,6 +66,17 @@ inline PlannerContext context(const std::string& agent, std::uint64_t step, cons
     c.step = step;
     c.observation = observation(agent, step, text);
     return c;
+}
+
+/// Polls `condition` until it holds or `timeout` passes (waits for an event; never asserts speed).
+inline bool eventually(const std::function<bool()>& condition,
+                       std::chrono::milliseconds timeout = std::chrono::milliseconds(20000)) {
+    const auto deadline = std::chrono::steady_clock::now() + timeout;
+    while (std::chrono::steady_clock::now() < deadline) {
+        if (condition()) return true;
+        std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+    return condition();
 }
 
 /// Sets an environment variable for the scope of the object.

@@ -61,6 +61,10 @@ struct EngineOptions {
     /// An emit that produced nothing is retried when the planner's draft may have changed (an
     /// advance finished, a stop event came) and at the latest after this long.
     std::chrono::milliseconds emit_retry_interval{500};
+    /// After a stop event for step s, emit waits up to this long for the observation of step s:
+    /// the two topics are not ordered with each other, and the next instruction should be planned
+    /// on the view the controller stopped at.
+    std::chrono::milliseconds stop_observation_grace{200};
     /// Receives one line per notable event (instructions issued, failures). Called from the
     /// worker threads; may be empty.
     std::function<void(const std::string&)> log;

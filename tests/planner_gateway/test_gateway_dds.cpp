@@ -1,0 +1,278 @@
+// The gateway over real DDS (run once per compiled-in vendor): replay and scripted planners drive
+// instructions from observations and stop events, chat goes through partitions, and
+// `i2a planner` runs a scenario until told to stop.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <cstdlib>
+#include <future>
+#include <optional>
+#include <sstream>
+#include <thread>
+
+#include "i2a/middleware/backend_registry.hpp"
+#include "i2a/middleware/participant.hpp"
+#include "i2a/planner_gateway/basic_planners.hpp"
+#include "i2a/planner_gateway/commands.hpp"
+#include "i2a/planner_gateway/gateway.hpp"
+#include "test_support.hpp"
+
+namespace i2a::planner {
+namespace {
+
+using namespace std::chrono_literals;
+
+std::string vendor() {
+    if (const char* v = std::getenv("I2A_TEST_VENDOR"); v != nullptr && *v != '\0') return v;
+    const auto vendors = mw::compiled_vendors();
+    return vendors.empty() ? std::string("none") : vendors.front();
+}
+
+// A domain and agent ids of this test alone, so test processes running in parallel never meet.
+std::int32_t test_domain() {
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    const std::string name = std::string("planner_gateway.") + info->name() + vendor();
+    return static_cast<std::int32_t>(20 + std::hash<std::string>{}(name) % 200);
+}
+
+std::string unique(const std::string& id) { return id + "_" + std::to_string(::getpid()); }
+
+mw::TransportConfig transport(const std::string& name) {
+    mw::TransportConfig t;
+    t.vendor = vendor();
+    t.domain_id = test_domain();
+    t.participant_name = name;
+    return t;
+}
+
+// Stands in for the environment and the controller: publishes observations and stop events,
+// reads instructions.
+struct World {
+    World()
+        : participant(transport("world")),
+          qos(mw::QosSet::defaults()),
+          observations(participant.create_writer<msg::Observation>(qos.for_topic(mw::MessageKind::Observation))),
+          stops(participant.create_writer<msg::StopEvent>(qos.for_topic(mw::MessageKind::StopEvent))),
+          instructions(participant.create_reader<msg::Instruction>(qos.for_topic(mw::MessageKind::Instruction))) {}
+
+    void observe(const std::string& agent, std::uint64_t step, const std::string& text = "") {
+        msg::Observation o = *testing::observation(agent, step, text);
+        ASSERT_TRUE(observations.write(o));
+    }
+    void stop(const std::string& agent, std::uint64_t id, std::uint64_t step) {
+        msg::StopEvent s;
+        s.agent_id = agent;
+        s.instruction_id = id;
+        s.step = step;
+        s.p_stop = 0.95f;
+        ASSERT_TRUE(stops.write(s));
+    }
+    std::optional<msg::Instruction> next_instruction(std::chrono::milliseconds timeout = 20s) {
+        const auto deadline = std::chrono::steady_clock::now() + timeout;
+        while (std::chrono::steady_clock::now() < deadline) {
+            if (auto i = instructions.take_one()) return i;
+            (void)instructions.wait_for_data(100ms);
+        }
+        return std::nullopt;
+    }
+
+    mw::Participant participant;
+    mw::QosSet qos;
+    mw::Writer<msg::Observation> observations;
+    mw::Writer<msg::StopEvent> stops;
+    mw::Reader<msg::Instruction> instructions;
+};
+
+GatewayConfig replay_gateway(const std::string& agent, std::vector<std::string> texts) {
+    GatewayConfig g;
+    g.planner.agent_id = agent;
+    g.planner.kind = PlannerKind::Replay;
+    for (auto& t : texts) g.planner.replay.entries.push_back({std::move(t), std::nullopt, std::nullopt, ""});
+    g.agents = {agent};
+    return g;
+}
+
+// Matches are counted on the reader side of each pair (see Writer::wait_for_matched).
+void wait_connected(World& world, const Gateway&) {
+    ASSERT_TRUE(world.observations.wait_for_matched(1, 20s));
+    ASSERT_TRUE(world.stops.wait_for_matched(1, 20s));
+    ASSERT_TRUE(world.instructions.wait_for_matched(1, 20s));
+}
+
+TEST(GatewayDds, ReplayPlannerIssuesOnTheFirstObservationAndOnEachStopEvent) {
+    if (!mw::has_vendor(vendor())) GTEST_SKIP() << "no DDS backend compiled in";
+    const std::string me = unique("chef_0");
+    World world;
+    mw::Participant participant(transport("gateway"));
+    GatewayConfig cfg = replay_gateway(me, {"Walk to the onions", "Pick up an onion", "Put it in the pot"});
+    Gateway gateway(participant, mw::QosSet::defaults(), cfg, std::make_unique<ReplayPlanner>(cfg.planner));
+    gateway.start();
+    wait_connected(world, gateway);
+
+    world.observe(unique("someone_else"), 0);
+    world.observe(me, 0);
+    auto first = world.next_instruction();
+    ASSERT_TRUE(first);
+    EXPECT_EQ(first->agent_id, me);
+    EXPECT_EQ(first->instruction_id, 1u);
+    EXPECT_EQ(first->text, "Walk to the onions");
+    EXPECT_EQ(first->issued_step, 0u);
+    EXPECT_EQ(first->planner, "replay:" + me);
+
+    world.observe(me, 12);
+    world.stop(me, 1, 12);
+    auto second = world.next_instruction();
+    ASSERT_TRUE(second);
+    EXPECT_EQ(second->instruction_id, 2u);
+    EXPECT_EQ(second->text, "Pick up an onion");
+
+    world.stop(me, 1, 13);  // a late stop for the replaced instruction changes nothing
+    world.observe(me, 20);
+    world.stop(me, 2, 20);
+    auto third = world.next_instruction();
+    ASSERT_TRUE(third);
+    EXPECT_EQ(third->instruction_id, 3u);
+    EXPECT_EQ(third->text, "Put it in the pot");
+    EXPECT_EQ(third->issued_step, 20u);
+    gateway.stop();
+    const GatewayMetrics m = gateway.metrics();
+    EXPECT_EQ(m.instructions_issued, 3u);
+    EXPECT_GE(m.observations_ignored, 1u);
+    EXPECT_EQ(m.stale_stop_events, 1u);
+    EXPECT_EQ(m.publish_failures, 0u);
+}
+
+TEST(GatewayDds, ALateControllerGetsTheInstructionInForce) {
+    if (!mw::has_vendor(vendor())) GTEST_SKIP() << "no DDS backend compiled in";
+    const std::string me = unique("chef_0");
+    auto world = std::make_unique<World>();
+    mw::Participant participant(transport("gateway"));
+    GatewayConfig cfg = replay_gateway(me, {"Walk to the onions"});
+    Gateway gateway(participant, mw::QosSet::defaults(), cfg, std::make_unique<ReplayPlanner>(cfg.planner));
+    gateway.start();
+    wait_connected(*world, gateway);
+    world->observe(me, 0);
+    ASSERT_TRUE(world->next_instruction());
+    // A controller that joins now still receives it (transient-local).
+    mw::Participant late(transport("late"));
+    auto reader = late.create_reader<msg::Instruction>(mw::QosSet::defaults().for_topic(mw::MessageKind::Instruction));
+    ASSERT_TRUE(reader.wait_for_matched(1, 20s));
+    ASSERT_TRUE(reader.wait_for_data(20s));
+    const auto got = reader.take_one();
+    ASSERT_TRUE(got);
+    EXPECT_EQ(got->text, "Walk to the onions");
+}
+
+TEST(GatewayDds, ScriptedPlannersTalkThroughChatPartitions) {
+    if (!mw::has_vendor(vendor())) GTEST_SKIP() << "no DDS backend compiled in";
+    const std::string a = unique("a");
+    const std::string b = unique("b");
+    World world;
+    mw::Participant pa(transport("gateway-a"));
+    mw::Participant pb(transport("gateway-b"));
+    ChatConfig chat;
+    chat.mode = ChatConfig::Mode::Decentralised;
+    chat.room = "kitchen" + std::to_string(::getpid());
+
+    GatewayConfig ga;
+    ga.agents = {a, b};
+    ga.chat = chat;
+    ga.planner.agent_id = a;
+    ga.planner.kind = PlannerKind::Scripted;
+    ScriptedRule onion;
+    onion.text_contains = "holding onion";
+    onion.say = "Put the onion in the pot";
+    onion.message_to = b;
+    onion.message_text = "onion goes in, you fetch a plate";
+    ScriptedRule idle;
+    idle.say = "Walk to the onions";
+    ga.planner.scripted.rules = {onion, idle};
+
+    GatewayConfig gb = ga;
+    gb.planner.agent_id = b;
+    ScriptedRule told;
+    told.inbox_contains = "plate";
+    told.say = "Fetch a plate";
+    ScriptedRule wait;
+    wait.say = "Wait by the counter";
+    gb.planner.scripted.rules = {told, wait};
+
+    Gateway gateway_a(pa, mw::QosSet::defaults(), ga, std::make_unique<ScriptedPlanner>(ga.planner));
+    Gateway gateway_b(pb, mw::QosSet::defaults(), gb, std::make_unique<ScriptedPlanner>(gb.planner));
+    gateway_a.start();
+    gateway_b.start();
+    ASSERT_TRUE(world.observations.wait_for_matched(2, 20s));
+    ASSERT_TRUE(world.stops.wait_for_matched(2, 20s));
+    ASSERT_TRUE(world.instructions.wait_for_matched(2, 20s));
+    EXPECT_EQ(gateway_a.routes().write_partitions.at(b), chat.room + "/to/" + b);
+
+    world.observe(a, 0, "empty hands");
+    world.observe(b, 0, "empty hands");
+    std::map<std::string, std::vector<std::string>> got;
+    for (int i = 0; i < 2; ++i) {
+        auto ins = world.next_instruction();
+        ASSERT_TRUE(ins);
+        got[ins->agent_id].push_back(ins->text);
+    }
+    EXPECT_EQ(got[a], std::vector<std::string>{"Walk to the onions"});
+    EXPECT_EQ(got[b], std::vector<std::string>{"Wait by the counter"});
+
+    // a finishes and now holds an onion: its next instruction comes with a message to b.
+    world.observe(a, 5, "holding onion");
+    world.stop(a, 1, 5);
+    auto ins = world.next_instruction();
+    ASSERT_TRUE(ins);
+    EXPECT_EQ(ins->agent_id, a);
+    EXPECT_EQ(ins->text, "Put the onion in the pot");
+    // b hears it only once its step passes the message's round (5), then follows it on its stop.
+    ASSERT_TRUE(testing::eventually([&] { return gateway_b.metrics().chat_received == 1; }));
+    world.observe(b, 6, "empty hands");
+    world.stop(b, 1, 6);
+    ins = world.next_instruction();
+    ASSERT_TRUE(ins);
+    EXPECT_EQ(ins->agent_id, b);
+    EXPECT_EQ(ins->text, "Fetch a plate");
+    EXPECT_EQ(gateway_a.metrics().chat_sent, 1u);
+}
+
+TEST(GatewayDds, PlannerCommandRunsAScenarioUntilStopped) {
+    if (!mw::has_vendor(vendor())) GTEST_SKIP() << "no DDS backend compiled in";
+    const std::string me = unique("chef_0");
+    testing::TempDir dir;
+    dir.write("replay.yaml", "instructions: [Walk to the onions, Pick up an onion]\n");
+    const std::string scenario =
+        dir.write("scenario.yaml", "transport: {vendor: " + vendor() + ", domain: " + std::to_string(test_domain()) +
+                                       "}\nagents:\n  - id: " + me +
+                                       "\n    controller: {weights: w.safetensors}\n"
+                                       "    planner: {kind: replay, file: replay.yaml}\n");
+    World world;
+    std::atomic<bool> stop{false};
+    std::ostringstream log;
+    auto run = std::async(std::launch::async, [&] { return run_planner_command(scenario, me, stop, log); });
+    ASSERT_TRUE(world.instructions.wait_for_matched(1, 20s));
+    ASSERT_TRUE(world.observations.wait_for_matched(1, 20s));
+    world.observe(me, 0);
+    auto ins = world.next_instruction();
+    ASSERT_TRUE(ins);
+    EXPECT_EQ(ins->text, "Walk to the onions");
+    stop = true;
+    ASSERT_EQ(run.wait_for(30s), std::future_status::ready);
+    EXPECT_EQ(run.get(), 0);
+    const std::string text = log.str();
+    EXPECT_NE(text.find("replay planner for agent '" + me + "'"), std::string::npos) << text;
+    EXPECT_NE(text.find("instruction #1 at step 0 (first): Walk to the onions"), std::string::npos) << text;
+    EXPECT_NE(text.find("\"instructions_issued\":1"), std::string::npos) << text;
+}
+
+TEST(GatewayDds, PlannerCommandReportsConfigurationErrors) {
+    testing::TempDir dir;
+    const std::string scenario = dir.write("scenario.yaml", "agents:\n  - id: a\n    planner: {kind: replay}\n");
+    std::atomic<bool> stop{true};
+    std::ostringstream log;
+    EXPECT_EQ(run_planner_command(scenario, "a", stop, log), 2);
+    EXPECT_NE(log.str().find("scenario.yaml:3: 'agents[0].planner.file': missing"), std::string::npos) << log.str();
+}
+
+}  // namespace
+}  // namespace i2a::planner
