@@ -313,6 +313,11 @@ TEST_F(CycloneBackend, QosCheckNamesFieldAndVendor) {
     q = mw::QosProfile{};
     q.lease = -5ms;
     ASSERT_TRUE(check(q).has_value());
+    q = mw::QosProfile{};
+    q.max_sample_bytes = std::uint64_t{5} << 30;
+    problem = check(q);
+    ASSERT_TRUE(problem.has_value());
+    EXPECT_TRUE(contains(*problem, "'max_sample_bytes'")) << *problem;
 }
 
 }  // namespace

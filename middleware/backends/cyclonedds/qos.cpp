@@ -1,5 +1,6 @@
 #include "qos.hpp"
 
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <vector>
@@ -34,6 +35,11 @@ std::optional<std::string> check_qos(const QosProfile& qos) {
     if (qos.durability == Durability::Transient || qos.durability == Durability::Persistent) {
         return std::string(vendor_name) + ": QoS field 'durability' " + to_string(qos.durability) +
                " needs a durability service, which Cyclone DDS 0.10 does not provide (use transient_local)";
+    }
+    // Sequence lengths and serialised sizes are 32-bit in Cyclone's C types and CDR.
+    if (qos.max_sample_bytes > UINT32_MAX) {
+        return std::string(vendor_name) + ": QoS field 'max_sample_bytes' " + std::to_string(qos.max_sample_bytes) +
+               " exceeds the largest sample Cyclone DDS can carry (" + std::to_string(UINT32_MAX) + " bytes)";
     }
     if (auto problem = check_positive(qos.deadline, "deadline")) return problem;
     if (auto problem = check_positive(qos.lifespan, "lifespan")) return problem;

@@ -10,8 +10,8 @@
 namespace i2a::mw::cyclonedds {
 
 /// A message naming the field and the vendor when `qos` asks for what Cyclone cannot do
-/// (transient or persistent durability: no durability service) or gives a non-positive duration;
-/// nullopt when it is fine. Pure; thread-safe.
+/// (transient or persistent durability: no durability service; a max_sample_bytes beyond 32 bits)
+/// or gives a non-positive duration; nullopt when it is fine. Pure; thread-safe.
 std::optional<std::string> check_qos(const QosProfile& qos);
 
 enum class EndpointRole { Writer, Reader };
