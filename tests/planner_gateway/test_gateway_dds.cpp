@@ -32,7 +32,7 @@ std::string vendor() {
 // A domain and agent ids of this test alone, so test processes running in parallel never meet.
 std::int32_t test_domain() {
     const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    const std::string name = std::string("planner_gateway.") + info->name() + vendor();
+    const std::string name = std::string("planner_gateway.") + info->name() + vendor() + std::to_string(::getpid());
     return static_cast<std::int32_t>(20 + std::hash<std::string>{}(name) % 200);
 }
 
@@ -68,10 +68,16 @@ struct World {
         s.p_stop = 0.95f;
         ASSERT_TRUE(stops.write(s));
     }
+    // The next instruction for one of this test's agents; another process's test that happens to
+    // share the domain publishes on the same topic, and is skipped.
     std::optional<msg::Instruction> next_instruction(std::chrono::milliseconds timeout = 20s) {
         const auto deadline = std::chrono::steady_clock::now() + timeout;
+        const std::string mine = "_" + std::to_string(::getpid());
         while (std::chrono::steady_clock::now() < deadline) {
-            if (auto i = instructions.take_one()) return i;
+            while (auto i = instructions.take_one()) {
+                const auto& id = i->agent_id;
+                if (id.size() >= mine.size() && id.compare(id.size() - mine.size(), mine.size(), mine) == 0) return i;
+            }
             (void)instructions.wait_for_data(100ms);
         }
         return std::nullopt;
@@ -158,9 +164,13 @@ TEST(GatewayDds, ALateControllerGetsTheInstructionInForce) {
     mw::Participant late(transport("late"));
     auto reader = late.create_reader<msg::Instruction>(mw::QosSet::defaults().for_topic(mw::MessageKind::Instruction));
     ASSERT_TRUE(reader.wait_for_matched(1, 20s));
-    ASSERT_TRUE(reader.wait_for_data(20s));
-    const auto got = reader.take_one();
-    ASSERT_TRUE(got);
+    std::optional<msg::Instruction> got;
+    ASSERT_TRUE(testing::eventually([&] {
+        while (auto i = reader.take_one()) {
+            if (i->agent_id == me) got = i;
+        }
+        return got.has_value();
+    }));
     EXPECT_EQ(got->text, "Walk to the onions");
 }
 
