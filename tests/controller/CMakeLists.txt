@@ -1,5 +1,18 @@
 # Controller tests: pure compute, label unit.
 i2a_add_test(controller_unit_tests LABEL unit
-  SOURCES reference_test.cpp precision_test.cpp
-  LIBRARIES i2a::controller)
+  SOURCES reference_test.cpp precision_test.cpp weights_test.cpp controller_test.cpp language_test.cpp config_test.cpp
+  LIBRARIES i2a::controller nlohmann_json::nlohmann_json)
 target_include_directories(controller_unit_tests PRIVATE ${I2A_CONTROLLER_DIR}/src)
+
+# step() is allocation-free: the library built again with Eigen's run-time malloc guard live
+# (EIGEN_RUNTIME_NO_MALLOC with assertions on), and a test with a counting global operator new.
+add_library(i2a_controller_malloc_checked STATIC)
+i2a_controller_add_sources(i2a_controller_malloc_checked)
+target_compile_definitions(i2a_controller_malloc_checked PRIVATE EIGEN_RUNTIME_NO_MALLOC)
+target_compile_options(i2a_controller_malloc_checked PRIVATE -UNDEBUG)
+i2a_add_test(controller_no_malloc_tests LABEL unit
+  SOURCES no_malloc_test.cpp
+  LIBRARIES i2a_controller_malloc_checked Eigen3::Eigen)
+target_include_directories(controller_no_malloc_tests PRIVATE ${I2A_CONTROLLER_DIR}/src)
+target_compile_definitions(controller_no_malloc_tests PRIVATE EIGEN_RUNTIME_NO_MALLOC)
+target_compile_options(controller_no_malloc_tests PRIVATE -UNDEBUG)
