@@ -9,6 +9,7 @@
 #pragma once
 
 #include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/publisher/DataWriter.hpp>
 #include <fastdds/dds/publisher/Publisher.hpp>
 #include <fastdds/dds/publisher/qos/DataWriterQos.hpp>
@@ -99,6 +100,25 @@ struct XmlDefaults {
     std::string data_reader;
 };
 
+/// A participant id held for the lifetime of one participant (see participant.cpp for why i2a
+/// numbers its participants itself). Move-only.
+class ParticipantIdLease {
+public:
+    ParticipantIdLease() = default;
+    /// The lowest id no live lease of this process holds.
+    static ParticipantIdLease acquire();
+    ParticipantIdLease(ParticipantIdLease&& other) noexcept : id_(other.id_) { other.id_ = -1; }
+    ParticipantIdLease& operator=(ParticipantIdLease&& other) noexcept;
+    ParticipantIdLease(const ParticipantIdLease&) = delete;
+    ParticipantIdLease& operator=(const ParticipantIdLease&) = delete;
+    ~ParticipantIdLease();
+    std::int32_t id() const noexcept { return id_; }
+
+private:
+    explicit ParticipantIdLease(std::int32_t id) : id_(id) {}
+    std::int32_t id_ = -1;
+};
+
 class ParticipantCore {
 public:
     /// Creates the vendor participant (network section and vendor XML applied). Throws TransportError.
@@ -116,7 +136,12 @@ public:
     dds::Topic& topic(const std::string& name, MessageKind kind);
 
 private:
-    // Declared first so it is destroyed last, after the topics that belong to it.
+    static dds::DomainParticipant* create(dds::DomainParticipantFactory* factory, std::int32_t domain_id,
+                                          const dds::DomainParticipantQos& qos);
+
+    // Declared first: released only after the participant that holds it is gone.
+    ParticipantIdLease id_;
+    // Destroyed after the topics below, which belong to it.
     ParticipantHandle participant_;
     XmlDefaults xml_;
     std::int32_t domain_id_ = 0;

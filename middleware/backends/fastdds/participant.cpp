@@ -15,6 +15,8 @@
 
 #include <algorithm>
 #include <cstring>
+#include <mutex>
+#include <set>
 
 #include "backend.hpp"
 #include "i2a/core/error.hpp"
@@ -234,7 +236,40 @@ void apply_network(const NetworkConfig& net, std::int32_t domain_id, dds::Domain
     for (const std::string& p : peers) builtin.initialPeersList.push_back(udp_locator(p, 0));
 }
 
+// ---- participant ids ----
+
+// Fast DDS numbers a process's participants 0, 1, 2, ... and never reuses a number, and the
+// number picks the participant's well-known unicast discovery port. Unicast discovery probes only
+// the ports of ids 0..max_participant_index on each peer, so a process that creates and deletes
+// participants (a test binary, a gateway that reconnects) soon has participants nobody finds.
+// i2a therefore hands out the lowest id no live participant of the process holds.
+std::mutex ids_mutex;
+std::set<std::int32_t> ids_in_use;
+
 }  // namespace
+
+ParticipantIdLease ParticipantIdLease::acquire() {
+    std::lock_guard<std::mutex> lock(ids_mutex);
+    std::int32_t id = 0;
+    while (ids_in_use.count(id) != 0) ++id;
+    ids_in_use.insert(id);
+    return ParticipantIdLease(id);
+}
+
+ParticipantIdLease& ParticipantIdLease::operator=(ParticipantIdLease&& other) noexcept {
+    if (this != &other) {
+        ParticipantIdLease old(id_);  // released at the end of this scope
+        id_ = other.id_;
+        other.id_ = -1;
+    }
+    return *this;
+}
+
+ParticipantIdLease::~ParticipantIdLease() {
+    if (id_ < 0) return;
+    std::lock_guard<std::mutex> lock(ids_mutex);
+    ids_in_use.erase(id_);
+}
 
 // ---- the participant ----
 
@@ -256,10 +291,25 @@ ParticipantCore::ParticipantCore(const TransportConfig& config) : domain_id_(con
     }
     qos.name(config.participant_name);
     apply_network(config.network, config.domain_id, qos);
-    participant_.reset(check_created(
-        factory->create_participant(static_cast<dds::DomainId_t>(config.domain_id), qos, nullptr,
-                                    dds::StatusMask::none()),
-        "participant on domain " + std::to_string(config.domain_id)));
+    const std::string what = "participant on domain " + std::to_string(config.domain_id);
+    if (qos.wire_protocol().participant_id >= 0) {  // the vendor XML chose one: keep it
+        participant_.reset(check_created(create(factory, config.domain_id, qos), what));
+        return;
+    }
+    id_ = ParticipantIdLease::acquire();
+    qos.wire_protocol().participant_id = id_.id();
+    participant_.reset(create(factory, config.domain_id, qos));
+    if (!participant_) {
+        // A participant made without i2a in this process may hold that id: let Fast DDS number it.
+        id_ = ParticipantIdLease();
+        qos.wire_protocol().participant_id = -1;
+        participant_.reset(check_created(create(factory, config.domain_id, qos), what));
+    }
+}
+
+dds::DomainParticipant* ParticipantCore::create(dds::DomainParticipantFactory* factory, std::int32_t domain_id,
+                                                const dds::DomainParticipantQos& qos) {
+    return factory->create_participant(static_cast<dds::DomainId_t>(domain_id), qos, nullptr, dds::StatusMask::none());
 }
 
 dds::Topic& ParticipantCore::topic(const std::string& name, MessageKind kind) {

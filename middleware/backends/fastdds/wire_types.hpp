@@ -227,40 +227,22 @@ decltype(auto) with_kind(MessageKind kind, F&& f) {
     return f(std::integral_constant<K, K::Status>{});
 }
 
-/// fastddsgen's type support with three defects removed:
-/// - getKey serialises into one buffer and one MD5 object shared by every writer and reader of
-///   the type in the participant, and Fast DDS calls it outside any lock: here each call uses its
-///   own, sized to the key (the generated buffer also overflows for keys over 255 bytes);
-/// - an exception from (de)serialisation (std::bad_alloc on a corrupt length) would cross Fast
-///   DDS's threads: here it turns into "sample dropped" / "write refused";
+/// fastddsgen's type support with two defects removed:
+/// - getKey serialises into one buffer and one MD5 object per type support, shared by every
+///   writer and reader of the type in the participant, and Fast DDS calls it outside any lock;
+///   the buffer is also sized for keys of at most 255 characters and throws on longer ones (on a
+///   reader, on Fast DDS's receive thread). Here each call has its own, sized to the key.
 /// - type information and type objects are never announced (Cyclone 0.10 rejects the endpoint).
 /// The key hash itself is computed exactly as the generated code does (MD5 of the big-endian CDR
 /// key), so keyed instances match those of any other Fast DDS application.
 template <MessageKind K>
 class SafeTypeSupport final : public Wire<K>::PubSub {
-    using Base = typename Wire<K>::PubSub;
     using Generated = typename Wire<K>::Generated;
 
 public:
     SafeTypeSupport() {
         this->auto_fill_type_information(false);
         this->auto_fill_type_object(false);
-    }
-
-    bool serialize(void* data, eprosima::fastrtps::rtps::SerializedPayload_t* payload) override {
-        try {
-            return Base::serialize(data, payload);
-        } catch (const std::exception&) {
-            return false;
-        }
-    }
-
-    bool deserialize(eprosima::fastrtps::rtps::SerializedPayload_t* payload, void* data) override {
-        try {
-            return Base::deserialize(payload, data);
-        } catch (const std::exception&) {
-            return false;
-        }
     }
 
     bool getKey(void* data, eprosima::fastrtps::rtps::InstanceHandle_t* handle, bool /*force_md5*/) override {
