@@ -38,14 +38,6 @@ struct Track {
     bool completed = false;  // its stop head fired
 };
 
-void norm_silu(float* y, int n, const float* scale) {
-    Eigen::Map<Eigen::ArrayXf> v(y, n);
-    const Eigen::Map<const Eigen::ArrayXf> s(scale, n);
-    const float inv = 1.0f / std::sqrt(v.square().mean() + detail::kNormEps);
-    v = v * inv * s;
-    v = v / (1.0f + (-v).exp());
-}
-
 float sigmoid(float x) { return 1.0f / (1.0f + std::exp(-x)); }
 
 // In-place softmax of n logits (scaled by 1/temperature).
@@ -75,6 +67,21 @@ bool all_finite(const float* v, std::size_t n) {
 }
 
 }  // namespace
+
+void detail::norm_silu_eigen(float* y, int n, const float* scale, float eps) {
+    Eigen::Map<Eigen::ArrayXf> v(y, n);
+    const Eigen::Map<const Eigen::ArrayXf> s(scale, n);
+    const float inv = 1.0f / std::sqrt(v.square().mean() + eps);
+    v = v * inv * s;
+    v = v / (1.0f + (-v).exp());
+}
+
+void detail::gru_eigen(const float* gates, const float* h, float* out, int n) {
+    using CMap = Eigen::Map<const Eigen::ArrayXf>;
+    const CMap reset(gates, n), cand(gates + n, n), update(gates + 2 * n, n), prev(h, n);
+    Eigen::Map<Eigen::ArrayXf>(out, n) =
+        prev + (1.0f + (1.0f - update).exp()).inverse() * (((1.0f + (-reset).exp()).inverse() * cand).tanh() - prev);
+}
 
 struct Controller::Workspace {
     std::size_t n = 0;
@@ -212,7 +219,7 @@ public:
     void multiply(const detail::DenseLayer& l, float* y, std::size_t ys) {
         l.matrix.multiply(w_.words.data(), w_.words_stride, w_.xscale.data(), n_, y, ys);
         if (l.norm()) {
-            for (int b = 0; b < n_; ++b) norm_silu(y + b * ys, l.matrix.rows(), l.norm_scale.data());
+            for (int b = 0; b < n_; ++b) m_.norm_silu(y + b * ys, l.matrix.rows(), l.norm_scale.data(), detail::kNormEps);
         }
     }
 
@@ -224,7 +231,7 @@ public:
         }
         if (!l.norm_scale.empty()) {
             const int out = static_cast<int>(l.blocks.size()) * l.out_per_block;
-            for (int b = 0; b < n_; ++b) norm_silu(y + b * ys, out, l.norm_scale.data());
+            for (int b = 0; b < n_; ++b) m_.norm_silu(y + b * ys, out, l.norm_scale.data(), detail::kNormEps);
         }
     }
 
@@ -244,17 +251,10 @@ public:
         }
         block(m_.dynhid, w_.block_in.data(), G * in_g, w_.u.data(), D);
         block(m_.dyngru, w_.u.data(), D, w_.gates.data(), 3 * D);
-        // Gates, vectorised by Eigen: h = h_prev + sigma(u - 1) * (tanh(sigma(r) * c) - h_prev) per block.
-        using Eigen::ArrayXf;
-        using CMap = Eigen::Map<const ArrayXf>;
-        const auto n = static_cast<Eigen::Index>(Dg);
         for (int b = 0; b < n_; ++b) {
             for (std::size_t g = 0; g < G; ++g) {
-                const float* gg = w_.gates.data() + b * 3 * D + g * 3 * Dg;
-                const CMap reset(gg, n), cand(gg + Dg, n), update(gg + 2 * Dg, n), h(w_.h.data() + b * D + g * Dg, n);
-                Eigen::Map<ArrayXf> out(w_.h_new.data() + b * D + g * Dg, n);
-                out = h + (1.0f + (1.0f - update).exp()).inverse() *
-                              (((1.0f + (-reset).exp()).inverse() * cand).tanh() - h);
+                m_.gru(w_.gates.data() + b * 3 * D + g * 3 * Dg, w_.h.data() + b * D + g * Dg,
+                       w_.h_new.data() + b * D + g * Dg, static_cast<int>(Dg));
             }
         }
     }
@@ -332,7 +332,7 @@ public:
                 float* y = nxt + b * m_.max_fmap;
                 c.matrix.multiply(wd, ks, sc, rows, y, c.out_channels);
                 for (std::size_t p = 0; p < pixels; ++p) {
-                    norm_silu(y + p * c.out_channels, c.out_channels, c.norm_scale.data());
+                    m_.norm_silu(y + p * c.out_channels, c.out_channels, c.norm_scale.data(), detail::kNormEps);
                 }
             }
             std::swap(in, nxt);

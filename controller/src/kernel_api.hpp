@@ -48,6 +48,11 @@ using MatmulFn = void (*)(const MatView& w, const std::uint32_t* x, std::size_t 
 using PrepareFn = void (*)(const float* in, std::size_t in_stride, int cols, int batch, std::uint32_t* x,
                            std::size_t xs, int ksteps, float* xscale);
 
+/// In place: y = silu(rmsnorm(y) * scale) over n values (RMSNorm epsilon `eps`).
+using NormSiluFn = void (*)(float* y, int n, const float* scale, float eps);
+/// One GRU block of n units: gates = [reset | candidate | update] (3n), out = h + sigma(u - 1) * (tanh(sigma(r) * c) - h).
+using GruFn = void (*)(const float* gates, const float* h, float* out, int n);
+
 void matmul_f32_portable(const MatView&, const std::uint32_t*, std::size_t, const float*, int, float*, std::size_t);
 void matmul_bf16_portable(const MatView&, const std::uint32_t*, std::size_t, const float*, int, float*, std::size_t);
 void matmul_int8_portable(const MatView&, const std::uint32_t*, std::size_t, const float*, int, float*, std::size_t);
@@ -57,6 +62,8 @@ void prepare_int8_portable(const float*, std::size_t, int, int, std::uint32_t*, 
 
 #if defined(I2A_HAVE_AVX512_F32)
 void matmul_f32_avx512(const MatView&, const std::uint32_t*, std::size_t, const float*, int, float*, std::size_t);
+void norm_silu_avx512(float* y, int n, const float* scale, float eps);
+void gru_avx512(const float* gates, const float* h, float* out, int n);
 #endif
 #if defined(I2A_HAVE_AVX512_BF16)
 void matmul_bf16_avx512(const MatView&, const std::uint32_t*, std::size_t, const float*, int, float*, std::size_t);

@@ -19,7 +19,58 @@ struct OpF32 {
     static __m512 finish(__m512 total, const MatView&, int) { return total; }
 };
 
+// exp(x) = 2^k * p(r), x = k ln2 + r, |r| <= ln2 / 2, p a degree-6 Taylor polynomial (relative error < 2e-7).
+__m512 exp_ps(__m512 x) {
+    x = _mm512_max_ps(_mm512_min_ps(x, _mm512_set1_ps(88.0f)), _mm512_set1_ps(-88.0f));
+    const __m512 k = _mm512_roundscale_ps(_mm512_mul_ps(x, _mm512_set1_ps(1.44269504088896341f)),
+                                          _MM_FROUND_TO_NEAREST_INT | _MM_FROUND_NO_EXC);
+    __m512 r = _mm512_fnmadd_ps(k, _mm512_set1_ps(0.693359375f), x);
+    r = _mm512_fnmadd_ps(k, _mm512_set1_ps(-2.12194440e-4f), r);
+    __m512 p = _mm512_set1_ps(1.0f / 720.0f);
+    p = _mm512_fmadd_ps(p, r, _mm512_set1_ps(1.0f / 120.0f));
+    p = _mm512_fmadd_ps(p, r, _mm512_set1_ps(1.0f / 24.0f));
+    p = _mm512_fmadd_ps(p, r, _mm512_set1_ps(1.0f / 6.0f));
+    p = _mm512_fmadd_ps(p, r, _mm512_set1_ps(0.5f));
+    p = _mm512_fmadd_ps(p, r, _mm512_set1_ps(1.0f));
+    p = _mm512_fmadd_ps(p, r, _mm512_set1_ps(1.0f));
+    return _mm512_scalef_ps(p, k);
+}
+
+__m512 sigmoid_ps(__m512 x) {
+    const __m512 one = _mm512_set1_ps(1.0f);
+    return _mm512_div_ps(one, _mm512_add_ps(one, exp_ps(_mm512_sub_ps(_mm512_setzero_ps(), x))));
+}
+
+__mmask16 tail_mask(int left) { return left >= 16 ? static_cast<__mmask16>(0xffff) : static_cast<__mmask16>((1u << left) - 1u); }
+
 }  // namespace
+
+void norm_silu_avx512(float* y, int n, const float* scale, float eps) {
+    __m512 sq = _mm512_setzero_ps();
+    for (int i = 0; i < n; i += 16) {
+        const __m512 v = _mm512_maskz_loadu_ps(tail_mask(n - i), y + i);
+        sq = _mm512_fmadd_ps(v, v, sq);
+    }
+    const __m512 inv = _mm512_set1_ps(1.0f / __builtin_sqrtf(_mm512_reduce_add_ps(sq) / static_cast<float>(n) + eps));
+    for (int i = 0; i < n; i += 16) {
+        const __mmask16 m = tail_mask(n - i);
+        const __m512 v = _mm512_mul_ps(_mm512_mul_ps(_mm512_maskz_loadu_ps(m, y + i), inv), _mm512_maskz_loadu_ps(m, scale + i));
+        _mm512_mask_storeu_ps(y + i, m, _mm512_mul_ps(v, sigmoid_ps(v)));
+    }
+}
+
+void gru_avx512(const float* gates, const float* h, float* out, int n) {
+    const __m512 one = _mm512_set1_ps(1.0f), two = _mm512_set1_ps(2.0f);
+    for (int i = 0; i < n; i += 16) {
+        const __mmask16 m = tail_mask(n - i);
+        const __m512 reset = sigmoid_ps(_mm512_maskz_loadu_ps(m, gates + i));
+        const __m512 pre = _mm512_mul_ps(reset, _mm512_maskz_loadu_ps(m, gates + n + i));
+        const __m512 cand = _mm512_fmsub_ps(two, sigmoid_ps(_mm512_mul_ps(two, pre)), one);  // tanh
+        const __m512 update = sigmoid_ps(_mm512_sub_ps(_mm512_maskz_loadu_ps(m, gates + 2 * n + i), one));
+        const __m512 hv = _mm512_maskz_loadu_ps(m, h + i);
+        _mm512_mask_storeu_ps(out + i, m, _mm512_fmadd_ps(update, _mm512_sub_ps(cand, hv), hv));
+    }
+}
 
 void matmul_f32_avx512(const MatView& w, const std::uint32_t* x, std::size_t xs, const float* xscale, int batch,
                        float* y, std::size_t ys) {

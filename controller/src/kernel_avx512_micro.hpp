@@ -21,12 +21,14 @@ namespace {
 template <class Op, int P, int B>
 inline void micro(const MatView& w, int panel0, const std::uint32_t* x, std::size_t xs, const float* xscale,
                   float* y, std::size_t ys) {
-    __m512 total[P][B];
-    typename Op::Acc acc[P][B];
+    // Block totals live in memory (touched once per block) so that all 32 vector registers can hold the
+    // P x B accumulators, the broadcasts and the weight vectors of the hot loop.
+    alignas(64) float total[P][B][16];
 #pragma GCC unroll 8
     for (int p = 0; p < P; ++p)
 #pragma GCC unroll 8
-        for (int b = 0; b < B; ++b) total[p][b] = _mm512_setzero_ps();
+        for (int b = 0; b < B; ++b) _mm512_store_ps(total[p][b], _mm512_setzero_ps());
+    typename Op::Acc acc[P][B];
     const std::size_t pstride = static_cast<std::size_t>(w.ksteps) * 64;
     const std::uint8_t* base = w.data + static_cast<std::size_t>(panel0) * pstride;
     const int nblocks = (w.ksteps + Op::kBlock - 1) / Op::kBlock;
@@ -51,7 +53,11 @@ inline void micro(const MatView& w, int panel0, const std::uint32_t* x, std::siz
 #pragma GCC unroll 8
         for (int p = 0; p < P; ++p)
 #pragma GCC unroll 8
-            for (int b = 0; b < B; ++b) total[p][b] = Op::fold(total[p][b], acc[p][b], w, panel0 + p, j, nblocks, xscale, b);
+            for (int b = 0; b < B; ++b) {
+                _mm512_store_ps(total[p][b], Op::fold(_mm512_load_ps(total[p][b]), acc[p][b], w, panel0 + p, j,
+                                                      nblocks, xscale, b));
+            }
+        __asm__ volatile("" : : "r"(&total[0][0][0]) : "memory");
     }
 #pragma GCC unroll 8
     for (int p = 0; p < P; ++p) {
@@ -61,18 +67,19 @@ inline void micro(const MatView& w, int panel0, const std::uint32_t* x, std::siz
         const __m512 bias = _mm512_load_ps(w.bias + row0);
 #pragma GCC unroll 8
         for (int b = 0; b < B; ++b) {
-            const __m512 v = _mm512_add_ps(Op::finish(total[p][b], w, row0), bias);
+            const __m512 v = _mm512_add_ps(Op::finish(_mm512_load_ps(total[p][b]), w, row0), bias);
             _mm512_mask_storeu_ps(y + b * ys + row0, mask, v);
         }
     }
 }
 
-// Panels [p_begin, p_end) for B items: big register blocks first, then smaller ones for the remainder. P x B
-// stays at 8 accumulators (plus 8 block totals and B broadcasts) so that nothing spills from the 32 registers.
+// Panels [p_begin, p_end) for B items: big register blocks first, then smaller ones for the remainder. Up to
+// 16 accumulators (two dot-product pipes of latency ~4 need 8 or more in flight) plus B broadcasts and P
+// weight vectors stay within the 32 registers.
 template <class Op, int B>
 inline void panels_loop(const MatView& w, int p_begin, int p_end, const std::uint32_t* x, std::size_t xs,
                         const float* xscale, float* y, std::size_t ys) {
-    constexpr int P = B == 1 ? 8 : (B == 2 ? 4 : (B <= 4 ? 2 : 1));
+    constexpr int P = B <= 2 ? 8 : (B <= 4 ? 4 : 2);
     int p = p_begin;
     for (; p + P <= p_end; p += P) micro<Op, P, B>(w, p, x, xs, xscale, y, ys);
     if constexpr (P > 4) {

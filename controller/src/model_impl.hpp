@@ -12,6 +12,10 @@ namespace i2a::controller::detail {
 /// RMSNorm epsilon (DreamerV3's Norm).
 constexpr float kNormEps = 1e-4f;
 
+/// The Eigen element-wise ops of the step (controller.cpp), used without AVX-512.
+void norm_silu_eigen(float* y, int n, const float* scale, float eps);
+void gru_eigen(const float* gates, const float* h, float* out, int n);
+
 /// A dense layer y = W x + b, optionally followed by RMSNorm (learned scale) and SiLU.
 struct DenseLayer {
     PackedMatrix matrix;
@@ -51,6 +55,8 @@ struct Model::Impl {
     HyperParams hp;
     ModelOptions options;
     std::string kernel_name;
+    detail::NormSiluFn norm_silu = nullptr;  ///< element-wise ops: AVX-512 when the matrices use it, else Eigen
+    detail::GruFn gru = nullptr;
     detail::AlignedVector<float> null_embedding;
     detail::DenseLayer lang_proj;
     std::vector<detail::DenseLayer> enc;

@@ -15,6 +15,7 @@ namespace {
 struct Case {
     std::string preset;
     bool image;
+    bool simd;  ///< AVX-512 kernels and element-wise ops when the processor has them; else portable + Eigen
 };
 
 class ReferenceStep : public ::testing::TestWithParam<Case> {};
@@ -26,6 +27,7 @@ TEST_P(ReferenceStep, MatchesPlainLoops) {
     const Weights w = perturbed_weights(hp, 11);
     ModelOptions mo;
     mo.precision = Precision::fp32;
+    mo.allow_simd = c.simd;
     ControllerOptions co;
     co.greedy = true;
     co.latent_mode = true;
@@ -53,8 +55,11 @@ TEST_P(ReferenceStep, MatchesPlainLoops) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Presets, ReferenceStep,
-                         ::testing::Values(Case{"tiny", false}, Case{"tiny", true}, Case{"size1m", false}),
-                         [](const auto& p) { return p.param.preset + (p.param.image ? "_image" : ""); });
+                         ::testing::Values(Case{"tiny", false, true}, Case{"tiny", true, true}, Case{"size1m", false, true},
+                                           Case{"tiny", true, false}, Case{"size1m", false, false}),
+                         [](const auto& p) {
+                             return p.param.preset + (p.param.image ? "_image" : "") + (p.param.simd ? "_simd" : "_portable");
+                         });
 
 // Every layer of every preset, at its real shape, against a double-precision plain loop (fp32 weights).
 class ReferenceLayers : public ::testing::TestWithParam<std::string> {};
