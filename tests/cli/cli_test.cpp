@@ -61,7 +61,8 @@ TEST_F(Cli, VersionAndHelpOnEverySubcommand) {
     const Result v = i2a("--version");
     EXPECT_EQ(v.code, 0);
     EXPECT_EQ(v.out.rfind("i2a ", 0), 0u) << v.out;
-    for (const char* cmd : {"ping", "pong", "echo", "bench", "bench transport"}) {
+    for (const char* cmd : {"ping", "pong", "echo", "bench", "bench transport", "bench controller", "planner", "doctor",
+                            "doctor planner"}) {
         const Result h = i2a(std::string(cmd) + " --help");
         EXPECT_EQ(h.code, 0) << cmd;
         EXPECT_NE(h.out.find("Usage:"), std::string::npos) << cmd << ": " << h.out;

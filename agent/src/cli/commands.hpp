@@ -31,5 +31,9 @@ using Action = std::function<int()>;
 
 /// ping, pong, echo, and bench transport / raw-pong.
 void add_transport_commands(CLI::App& app, CLI::App& bench, Action& action);
+/// planner, doctor planner.
+void add_planner_commands(CLI::App& app, Action& action);
+/// bench controller.
+void add_controller_commands(CLI::App& bench, Action& action);
 
 }  // namespace i2a::cli

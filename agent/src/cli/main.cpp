@@ -30,6 +30,8 @@ int main(int argc, char** argv) {
 
     i2a::cli::Action action;
     i2a::cli::add_transport_commands(app, *bench, action);
+    i2a::cli::add_controller_commands(*bench, action);
+    i2a::cli::add_planner_commands(app, action);
 
     try {
         app.parse(argc, argv);
