@@ -65,6 +65,7 @@ struct ScriptedPlanner::Impl {
     std::vector<std::optional<std::regex>> regexes;  // per rule
     mutable std::mutex mutex;
     std::deque<std::string> recent_messages;  // received since the last emit, for inbox_contains
+    SeenMessages seen;
     std::string draft;
     int draft_rule = -1;
     PlannerMetrics metrics;
@@ -105,7 +106,9 @@ struct ScriptedPlanner::Impl {
     }
 
     void take_inbox(const PlannerContext& c) {
-        for (const auto& m : c.inbox) recent_messages.push_back(m.text);
+        for (const auto& m : c.inbox) {
+            if (seen.first_time(m)) recent_messages.push_back(m.text);
+        }
         while (recent_messages.size() > std::max<std::size_t>(config.limits.inbox_history, 1)) {
             recent_messages.pop_front();
         }
@@ -261,6 +264,7 @@ struct HumanPlanner::Impl {
     std::deque<ChatOut> messages;
     std::string last_text_state;
     std::uint64_t last_stop_shown = 0;  // instruction id of the last stop event printed
+    SeenMessages seen;
     PlannerMetrics metrics;
 
     void print(const std::string& line) {
@@ -330,7 +334,9 @@ struct HumanPlanner::Impl {
             last_stop_shown = c.instruction_id;
             print("[controller] " + feedback_text(c) + " -- type the next instruction");
         }
-        for (const auto& m : c.inbox) print("[chat] " + chat_line(m, c.agent_id));
+        for (const auto& m : c.inbox) {
+            if (seen.first_time(m)) print("[chat] " + chat_line(m, c.agent_id));
+        }
     }
 
     std::optional<ChatOut> pop_message() {

@@ -92,7 +92,12 @@ struct PlannerEngine::Impl {
     std::uint64_t draft_generation = 0;  // bumped when the planner's draft may have changed
     std::uint64_t attempted_generation = ~0ull;
     Clock::time_point attempted_at{};
-    std::deque<msg::ChatMessage> pending_chat;
+    std::deque<msg::ChatMessage> pending_chat;  // waiting for their round
+    // Released messages; each call kind has its cursor, so advance and emit each see every message.
+    std::deque<msg::ChatMessage> released;
+    std::uint64_t released_base = 0;  // index of released.front()
+    std::uint64_t advance_cursor = 0;
+    std::uint64_t emit_cursor = 0;
     std::uint64_t chat_sequence = 0;
     GatewayMetrics metrics;
     Recorder advance_ms, emit_ms, staleness;
@@ -115,7 +120,7 @@ struct PlannerEngine::Impl {
         emit_reason = reason;
     }
 
-    PlannerContext context(EmitReason reason) {
+    PlannerContext context(EmitReason reason, bool for_emit) {
         PlannerContext c;
         c.agent_id = options.agent_id;
         c.step = step();
@@ -133,11 +138,23 @@ struct PlannerEngine::Impl {
         const std::uint64_t now = c.step;
         for (auto it = pending_chat.begin(); it != pending_chat.end();) {
             if (it->round < now) {
-                c.inbox.push_back(std::move(*it));
+                released.push_back(std::move(*it));
                 it = pending_chat.erase(it);
             } else {
                 ++it;
             }
+        }
+        std::uint64_t& cursor = for_emit ? emit_cursor : advance_cursor;
+        cursor = std::max(cursor, released_base);
+        for (std::uint64_t i = cursor; i < released_base + released.size(); ++i) {
+            c.inbox.push_back(released[static_cast<std::size_t>(i - released_base)]);
+        }
+        cursor = released_base + released.size();
+        // Drop what both calls have seen; a call kind that never runs cannot hold more than the cap.
+        while (!released.empty() &&
+               (released_base < std::min(advance_cursor, emit_cursor) || released.size() > options.max_pending_chat)) {
+            released.pop_front();
+            ++released_base;
         }
         return c;
     }
@@ -186,9 +203,10 @@ struct PlannerEngine::Impl {
                 changed.wait(lock, [this] { return stopping || (latest && observation_seq != advanced_seq); });
                 if (stopping) return;
                 advanced_seq = observation_seq;
-                c = context(EmitReason::First);
+                c = context(EmitReason::First, false);
             }
             const auto t0 = Clock::now();
+            const std::uint64_t failures_before = planner->metrics().total_failures();
             AdvanceResult r;
             try {
                 r = planner->advance(c);
@@ -198,6 +216,7 @@ struct PlannerEngine::Impl {
                 count_exception("advance", "unknown exception");
             }
             const double ms = ms_since(t0);
+            log_failures(failures_before);
             if (r.message) send_chat(c, *r.message);
             std::lock_guard<std::mutex> lock(mutex);
             advance_ms.add(ms);
@@ -245,9 +264,10 @@ struct PlannerEngine::Impl {
                 attempted_at = Clock::now();
                 reason = emit_reason;
                 stop_step = pending_stop_step;
-                c = context(reason);
+                c = context(reason, true);
             }
             const auto t0 = Clock::now();
+            const std::uint64_t failures_before = planner->metrics().total_failures();
             EmitResult r;
             try {
                 r = planner->emit(c);
@@ -257,6 +277,7 @@ struct PlannerEngine::Impl {
                 count_exception("emit", "unknown exception");
             }
             const double ms = ms_since(t0);
+            log_failures(failures_before);
             {
                 std::lock_guard<std::mutex> lock(mutex);
                 emit_ms.add(ms);
@@ -306,6 +327,19 @@ struct PlannerEngine::Impl {
         }
         log("instruction #" + std::to_string(out.instruction_id) + " at step " + std::to_string(c.step) + " (" +
             to_string(reason) + "): " + text + (ok ? "" : " [publish failed]"));
+    }
+
+    // One line per call that met failures (the planner counts each; this says what the last was).
+    void log_failures(std::uint64_t before) const {
+        if (!options.log) return;
+        try {
+            const std::uint64_t after = planner->metrics().total_failures();
+            if (after > before) {
+                log("planner failure (" + std::to_string(after - before) + " this call, " + std::to_string(after) +
+                    " in all): " + planner->last_failure());
+            }
+        } catch (...) {
+        }
     }
 
     void count_exception(const char* call, const std::string& what) {

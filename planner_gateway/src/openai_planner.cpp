@@ -85,10 +85,12 @@ struct OpenAiPlanner::Impl {
     double confidence = 1.0;
     std::deque<Frame> frames;
     std::deque<msg::ChatMessage> inbox;
+    SeenMessages seen;
     std::deque<msg::ChatMessage> outbox;
     bool json_object = true;
     PlannerMetrics metrics;
     Exchange last;
+    std::string last_failure;
 
     std::string redact(std::string text) const {
         if (api_key.empty()) return text;
@@ -112,7 +114,9 @@ struct OpenAiPlanner::Impl {
     }
 
     void take_inbox(const PlannerContext& c) {
-        for (const auto& m : c.inbox) inbox.push_back(m);
+        for (const auto& m : c.inbox) {
+            if (seen.first_time(m)) inbox.push_back(m);
+        }
         while (inbox.size() > config.limits.inbox_history) inbox.pop_front();
     }
 
@@ -345,6 +349,7 @@ struct OpenAiPlanner::Impl {
         e.attempts = o.attempts;
         e.latency = std::chrono::duration_cast<std::chrono::milliseconds>(Clock::now() - start);
         e.instruction = instruction;
+        if (e.failure) last_failure = std::string(what) + ": " + to_string(*e.failure) + ": " + e.error;
         last = std::move(e);
     }
 };
@@ -469,6 +474,11 @@ void OpenAiPlanner::interrupt() noexcept {
     impl_->interrupted.store(true);
     std::lock_guard<std::mutex> lock(impl_->sleep_mutex);
     impl_->sleep_cv.notify_all();
+}
+
+std::string OpenAiPlanner::last_failure() const {
+    std::lock_guard<std::mutex> lock(impl_->mutex);
+    return impl_->last_failure;
 }
 
 Exchange OpenAiPlanner::last_exchange() const {

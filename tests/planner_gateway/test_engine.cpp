@@ -239,15 +239,23 @@ TEST(PlannerEngine, ChatIsReleasedByRoundAllAtOnce) {
     h.observe(6);
     ASSERT_TRUE(h.fake->wait_advanced_step(6));
     h.engine->stop();
+    // Advance sees each message once, in the first round after the message's own.
     std::vector<std::string> seen;
     for (const auto& c : h.fake->contexts) {
         for (const auto& m : c.inbox) seen.push_back(std::to_string(c.step) + ":" + m.text);
     }
-    for (const auto& c : h.fake->emit_contexts) {
-        for (const auto& m : c.inbox) seen.push_back(std::to_string(c.step) + ":" + m.text);
-    }
     std::sort(seen.begin(), seen.end());
     EXPECT_EQ(seen, (std::vector<std::string>{"4:early one", "4:early two", "6:late"}));
+    // So does emit, independently (it may not have run in every round).
+    std::vector<std::string> emitted;
+    for (const auto& c : h.fake->emit_contexts) {
+        for (const auto& m : c.inbox) {
+            EXPECT_LT(m.round, c.step);
+            emitted.push_back(m.text);
+        }
+    }
+    std::sort(emitted.begin(), emitted.end());
+    EXPECT_EQ(std::adjacent_find(emitted.begin(), emitted.end()), emitted.end());
     const GatewayMetrics m = h.engine->metrics();
     EXPECT_EQ(m.chat_received, 3u);
     EXPECT_EQ(m.chat_dropped, 1u);

@@ -8,6 +8,7 @@
 
 #include "chat_server.hpp"
 #include "i2a/core/error.hpp"
+#include "i2a/planner_gateway/engine.hpp"
 #include "i2a/planner_gateway/openai_planner.hpp"
 #include "test_support.hpp"
 
@@ -392,6 +393,58 @@ TEST(OpenAiPlanner, TheApiKeyNeverAppearsInErrorsRepliesOrMetrics) {
     }
     EXPECT_EQ(server.requests()[0].authorization, "Bearer " + secret);  // it was sent, though
     EXPECT_NE(planner.last_exchange().error.empty(), true);
+}
+
+TEST(OpenAiPlanner, InAPlannerLoopFailuresAreLoggedWithoutTheKeyAndTheAgentGoesOn) {
+    const std::string secret = "sk-live-loop-0a1b2c3d4e5f";
+    testing::ScopedEnv key("I2A_PG_TEST_KEY_LOOP", secret);
+    ChatServer server;
+    PlannerConfig cfg = config_for(server);
+    cfg.openai.api_key_env = "I2A_PG_TEST_KEY_LOOP";
+    cfg.openai.retry.max_retries = 0;
+    Reply echo;
+    echo.status = 502;
+    echo.body = "bad gateway";
+    echo.echo_authorization = true;
+    server.push(echo);  // the first advance fails, its key echoed back
+    server.push(content(R"({"emit": false, "instruction": "Walk to the onions", "plan": "onions first"})"));
+    std::mutex mutex;
+    std::vector<std::string> lines;
+    std::vector<msg::Instruction> issued;
+    EngineOptions o;
+    o.agent_id = "chef_0";
+    o.log = [&](const std::string& line) {
+        std::lock_guard<std::mutex> lock(mutex);
+        lines.push_back(line);
+    };
+    Reply first_emit = content(R"({"emit": true, "instruction": "Look around"})");
+    first_emit.when_body_contains = "needs its next instruction now";
+    server.push(first_emit);
+    PlannerEngine engine(std::make_unique<OpenAiPlanner>(cfg), o,
+                         [&](const msg::Instruction& i) {
+                             std::lock_guard<std::mutex> lock(mutex);
+                             issued.push_back(i);
+                             return true;
+                         },
+                         {});
+    engine.start();
+    for (std::uint64_t step = 0; step < 3; ++step) {
+        engine.post_observation(*testing::observation("chef_0", step));
+        ASSERT_TRUE(testing::eventually([&] { return engine.metrics().advance_ms.count > step; }));
+    }
+    ASSERT_TRUE(engine.wait_for_instructions(1, 10s));
+    engine.stop();
+    const GatewayMetrics m = engine.metrics();
+    EXPECT_EQ(m.planner.failure(FailureKind::Http5xx), 1u);
+    EXPECT_EQ(m.planner_exceptions, 0u);
+    bool logged = false;
+    for (const auto& line : lines) {
+        EXPECT_EQ(line.find(secret), std::string::npos) << line;
+        logged = logged || line.find("http_5xx: HTTP 502") != std::string::npos;
+    }
+    EXPECT_TRUE(logged);
+    ASSERT_FALSE(issued.empty());
+    EXPECT_EQ(issued[0].instruction_id, 1u);
 }
 
 TEST(OpenAiPlanner, MissingApiKeyVariableIsAConfigError) {

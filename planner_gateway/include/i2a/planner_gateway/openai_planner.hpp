@@ -50,6 +50,7 @@ public:
     PlannerMetrics metrics() const override;
     PlannerState state() const override;
     void interrupt() noexcept override;
+    std::string last_failure() const override;
 
     /// The most recent call's exchange (either kind).
     Exchange last_exchange() const;

@@ -49,8 +49,9 @@ struct PlannerContext {
     std::uint64_t instruction_id = 0;
     std::string instruction;
     std::uint64_t instruction_step = 0;  ///< step at which it was issued
-    /// Chat messages released to this planner call (round below `step`), oldest first. Each
-    /// message is handed to exactly one call; planners that need history keep it themselves.
+    /// Chat messages released since the previous call of the same kind (round below `step`),
+    /// oldest first: advance and emit each see every message once, so a planner that keeps a
+    /// history takes each message in once (by sender, sequence number and round).
     std::vector<msg::ChatMessage> inbox;
     /// Agents this one may message (empty in single-agent mode or when it may not speak).
     std::vector<std::string> peers;
@@ -155,6 +156,9 @@ public:
     virtual PlannerState state() const = 0;
     /// Makes in-flight and future calls return promptly (used when the agent stops). Idempotent.
     virtual void interrupt() noexcept {}
+    /// One line describing the most recent counted failure ("timeout: no reply from ..."), empty
+    /// when there was none. Never contains the API key.
+    virtual std::string last_failure() const { return {}; }
 };
 
 }  // namespace i2a::planner
