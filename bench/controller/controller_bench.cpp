@@ -233,10 +233,12 @@ std::string format_controller_bench(const nlohmann::json& result) {
     std::ostringstream out;
     char line[256];
     if (result.contains("bandwidth_gbps")) {
-        std::snprintf(line, sizeof line, "bandwidth %.1f GB/s (triad, %.1f MB), fp32 FMA peak %.1f GFLOP/s, bf16 dot %.1f, int8 dot %.1f GOP/s\n",
-                      result.value("bandwidth_gbps", 0.0), result.value("bandwidth_working_set_bytes", 0.0) / 1e6,
-                      result.value("peak_gflops", 0.0), result.value("peak_gflops_bf16_dot", 0.0),
-                      result.value("peak_gops_int8_dot", 0.0));
+        std::snprintf(
+            line, sizeof line,
+            "bandwidth %.1f GB/s (triad, %.1f MB), fp32 FMA peak %.1f GFLOP/s, bf16 dot %.1f, int8 dot %.1f GOP/s\n",
+            result.value("bandwidth_gbps", 0.0), result.value("bandwidth_working_set_bytes", 0.0) / 1e6,
+            result.value("peak_gflops", 0.0), result.value("peak_gflops_bf16_dot", 0.0),
+            result.value("peak_gops_int8_dot", 0.0));
         out << line;
         std::snprintf(line, sizeof line, "%-8s %-5s %5s %10s %10s %10s %10s %8s %8s %6s\n", "preset", "prec", "batch",
                       "ms/step", "steps/s", "MB", "MFLOP", "GB/s", "bound", "ratio");

@@ -4,7 +4,6 @@
 #pragma GCC diagnostic ignored "-Wuninitialized"
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 #include <immintrin.h>
-
 #include <time.h>
 
 #include "machine_peaks.hpp"

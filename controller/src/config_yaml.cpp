@@ -47,8 +47,8 @@ ControllerConfig parse(const yaml::Node& root, const std::filesystem::path& base
     }
     HyperParams& hp = cfg.hparams;
     if (const auto s = c["sizes"]; s.defined()) {
-        s.expect_keys({"deter", "hidden", "units", "stoch", "classes", "blocks", "unimix", "enc_layers",
-                       "actor_layers", "value_layers", "stop_layers", "value_bins", "embed_dim"});
+        s.expect_keys({"deter", "hidden", "units", "stoch", "classes", "blocks", "unimix", "enc_layers", "actor_layers",
+                       "value_layers", "stop_layers", "value_bins", "embed_dim"});
         struct Field {
             const char* key;
             int* value;
@@ -88,9 +88,11 @@ ControllerConfig parse(const yaml::Node& root, const std::filesystem::path& base
         std::filesystem::path p = w.as_string();
         if (p.is_relative()) p = base_dir / p;
         cfg.weights_path = p.lexically_normal().string();
-        if (!std::filesystem::exists(cfg.weights_path)) w.fail("weights file '" + cfg.weights_path + "' does not exist");
+        if (!std::filesystem::exists(cfg.weights_path))
+            w.fail("weights file '" + cfg.weights_path + "' does not exist");
     }
-    if (c["init_seed"].defined()) cfg.init_seed = static_cast<std::uint64_t>(c["init_seed"].as_int(0, std::numeric_limits<std::int64_t>::max()));
+    if (c["init_seed"].defined())
+        cfg.init_seed = static_cast<std::uint64_t>(c["init_seed"].as_int(0, std::numeric_limits<std::int64_t>::max()));
     if (c["precision"].defined()) {
         cfg.model.precision = static_cast<Precision>(c["precision"].as_choice({"fp32", "bf16", "int8"}));
     }
@@ -108,7 +110,8 @@ ControllerConfig parse(const yaml::Node& root, const std::filesystem::path& base
     if (c["greedy"].defined()) o.greedy = c["greedy"].as_bool();
     if (c["latent_mode"].defined()) o.latent_mode = c["latent_mode"].as_bool();
     if (c["value"].defined()) o.compute_value = c["value"].as_bool();
-    if (c["seed"].defined()) o.seed = static_cast<std::uint64_t>(c["seed"].as_int(0, std::numeric_limits<std::int64_t>::max()));
+    if (c["seed"].defined())
+        o.seed = static_cast<std::uint64_t>(c["seed"].as_int(0, std::numeric_limits<std::int64_t>::max()));
     if (const auto n = c["noop_action"]; n.defined()) {
         if (hp.discrete_actions == 0) n.fail("the model has no discrete actions");
         o.noop_action = static_cast<std::int32_t>(n.as_int(0, hp.discrete_actions - 1));

@@ -18,14 +18,22 @@ using detail::AlignedVector;
 
 const char* to_string(StepStatus status) noexcept {
     switch (status) {
-    case StepStatus::ok: return "ok";
-    case StepStatus::wrong_agent_count: return "the number of agents in the step differs from the controller's";
-    case StepStatus::observation_size: return "observation has the wrong number of features";
-    case StepStatus::observation_not_finite: return "observation holds NaN or infinity";
-    case StepStatus::image_missing: return "the model needs an image and the observation has none";
-    case StepStatus::image_shape: return "image width, height or channels differ from the model's";
-    case StepStatus::embedding_size: return "instruction embedding size differs from the model's embed_dim";
-    case StepStatus::embedding_not_finite: return "instruction embedding holds NaN or infinity";
+        case StepStatus::ok:
+            return "ok";
+        case StepStatus::wrong_agent_count:
+            return "the number of agents in the step differs from the controller's";
+        case StepStatus::observation_size:
+            return "observation has the wrong number of features";
+        case StepStatus::observation_not_finite:
+            return "observation holds NaN or infinity";
+        case StepStatus::image_missing:
+            return "the model needs an image and the observation has none";
+        case StepStatus::image_shape:
+            return "image width, height or channels differ from the model's";
+        case StepStatus::embedding_size:
+            return "instruction embedding size differs from the model's embed_dim";
+        case StepStatus::embedding_not_finite:
+            return "instruction embedding holds NaN or infinity";
     }
     return "unknown status";
 }
@@ -117,8 +125,8 @@ Controller::Controller(std::shared_ptr<const Model> model, const ControllerOptio
     }
     const HyperParams& hp = model_->hparams();
     if (hp.discrete_actions > 0 && (options.noop_action < 0 || options.noop_action >= hp.discrete_actions)) {
-        throw ConfigError("", 0, "noop_action", "must be a discrete action index in [0, " +
-                                                    std::to_string(hp.discrete_actions) + ")");
+        throw ConfigError("", 0, "noop_action",
+                          "must be a discrete action index in [0, " + std::to_string(hp.discrete_actions) + ")");
     }
     const auto& m = model_->impl();
     Workspace& w = *ws_;
@@ -204,7 +212,7 @@ namespace {
 
 // The pieces of one step, over all agents of a workspace.
 class Pass {
-public:
+  public:
     Pass(const Model::Impl& m, Controller::Workspace& w, const ControllerOptions& o)
         : m_(m), hp_(m.hp), w_(w), o_(o), n_(static_cast<int>(w.n)) {}
 
@@ -219,7 +227,8 @@ public:
     void multiply(const detail::DenseLayer& l, float* y, std::size_t ys) {
         l.matrix.multiply(w_.words.data(), w_.words_stride, w_.xscale.data(), n_, y, ys);
         if (l.norm()) {
-            for (int b = 0; b < n_; ++b) m_.norm_silu(y + b * ys, l.matrix.rows(), l.norm_scale.data(), detail::kNormEps);
+            for (int b = 0; b < n_; ++b)
+                m_.norm_silu(y + b * ys, l.matrix.rows(), l.norm_scale.data(), detail::kNormEps);
         }
     }
 
@@ -362,8 +371,10 @@ public:
                 softmax(p, C, 1.0f);
                 for (int c = 0; c < C; ++c) p[c] = (1.0f - hp_.unimix) * p[c] + mix;
                 int k = 0;
-                if (o_.latent_mode) k = argmax(p, C);
-                else if (w_.valid[b]) k = sample(p, C, w_.rng[b].uniform());
+                if (o_.latent_mode)
+                    k = argmax(p, C);
+                else if (w_.valid[b])
+                    k = sample(p, C, w_.rng[b].uniform());
                 z[s * C + k] = 1.0f;
             }
         }
@@ -422,7 +433,7 @@ public:
         return static_cast<float>(std::copysign(std::expm1(std::fabs(e)), e));
     }
 
-private:
+  private:
     const Model::Impl& m_;
     const HyperParams& hp_;
     Controller::Workspace& w_;
@@ -432,7 +443,8 @@ private:
 
 StepStatus validate(const HyperParams& hp, const Observation& o, const Setpoint& sp) {
     if (hp.obs_dim > 0) {
-        if (o.features == nullptr || o.size != static_cast<std::size_t>(hp.obs_dim)) return StepStatus::observation_size;
+        if (o.features == nullptr || o.size != static_cast<std::size_t>(hp.obs_dim))
+            return StepStatus::observation_size;
         if (!all_finite(o.features, o.size)) return StepStatus::observation_not_finite;
     }
     if (hp.has_image()) {

@@ -83,9 +83,9 @@ HyperParams hparams_preset(std::string_view name) {
 bool operator==(const HyperParams& a, const HyperParams& b) noexcept {
     auto tie = [](const HyperParams& h) {
         return std::tie(h.deter, h.hidden, h.units, h.stoch, h.classes, h.blocks, h.unimix, h.enc_layers,
-                        h.actor_layers, h.value_layers, h.stop_layers, h.value_bins, h.obs_dim,
-                        h.image_width, h.image_height, h.image_channels, h.cnn_depth, h.discrete_actions,
-                        h.continuous_actions, h.embed_dim);
+                        h.actor_layers, h.value_layers, h.stop_layers, h.value_bins, h.obs_dim, h.image_width,
+                        h.image_height, h.image_channels, h.cnn_depth, h.discrete_actions, h.continuous_actions,
+                        h.embed_dim);
     };
     return tie(a) == tie(b);
 }

@@ -50,7 +50,8 @@ using PrepareFn = void (*)(const float* in, std::size_t in_stride, int cols, int
 
 /// In place: y = silu(rmsnorm(y) * scale) over n values (RMSNorm epsilon `eps`).
 using NormSiluFn = void (*)(float* y, int n, const float* scale, float eps);
-/// One GRU block of n units: gates = [reset | candidate | update] (3n), out = h + sigma(u - 1) * (tanh(sigma(r) * c) - h).
+/// One GRU block of n units: gates = [reset | candidate | update] (3n), out = h + sigma(u - 1) * (tanh(sigma(r) * c) -
+/// h).
 using GruFn = void (*)(const float* gates, const float* h, float* out, int n);
 
 void matmul_f32_portable(const MatView&, const std::uint32_t*, std::size_t, const float*, int, float*, std::size_t);

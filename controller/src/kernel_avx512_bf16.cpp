@@ -28,8 +28,8 @@ void matmul_bf16_avx512(const MatView& w, const std::uint32_t* x, std::size_t xs
     matmul_driver<OpBf16>(w, x, xs, xscale, batch, y, ys);
 }
 
-void prepare_bf16_avx512(const float* in, std::size_t in_stride, int cols, int batch, std::uint32_t* x,
-                         std::size_t xs, int ksteps, float*) {
+void prepare_bf16_avx512(const float* in, std::size_t in_stride, int cols, int batch, std::uint32_t* x, std::size_t xs,
+                         int ksteps, float*) {
     for (int b = 0; b < batch; ++b) {
         const float* src = in + b * in_stride;
         std::uint32_t* dst = x + b * xs;

@@ -41,7 +41,9 @@ __m512 sigmoid_ps(__m512 x) {
     return _mm512_div_ps(one, _mm512_add_ps(one, exp_ps(_mm512_sub_ps(_mm512_setzero_ps(), x))));
 }
 
-__mmask16 tail_mask(int left) { return left >= 16 ? static_cast<__mmask16>(0xffff) : static_cast<__mmask16>((1u << left) - 1u); }
+__mmask16 tail_mask(int left) {
+    return left >= 16 ? static_cast<__mmask16>(0xffff) : static_cast<__mmask16>((1u << left) - 1u);
+}
 
 }  // namespace
 
@@ -54,7 +56,8 @@ void norm_silu_avx512(float* y, int n, const float* scale, float eps) {
     const __m512 inv = _mm512_set1_ps(1.0f / __builtin_sqrtf(_mm512_reduce_add_ps(sq) / static_cast<float>(n) + eps));
     for (int i = 0; i < n; i += 16) {
         const __mmask16 m = tail_mask(n - i);
-        const __m512 v = _mm512_mul_ps(_mm512_mul_ps(_mm512_maskz_loadu_ps(m, y + i), inv), _mm512_maskz_loadu_ps(m, scale + i));
+        const __m512 v =
+            _mm512_mul_ps(_mm512_mul_ps(_mm512_maskz_loadu_ps(m, y + i), inv), _mm512_maskz_loadu_ps(m, scale + i));
         _mm512_mask_storeu_ps(y + i, m, _mm512_mul_ps(v, sigmoid_ps(v)));
     }
 }

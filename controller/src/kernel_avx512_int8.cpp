@@ -37,8 +37,8 @@ void matmul_int8_avx512(const MatView& w, const std::uint32_t* x, std::size_t xs
     matmul_driver<OpInt8>(w, x, xs, xscale, batch, y, ys);
 }
 
-void prepare_int8_avx512(const float* in, std::size_t in_stride, int cols, int batch, std::uint32_t* x,
-                         std::size_t xs, int ksteps, float* xscale) {
+void prepare_int8_avx512(const float* in, std::size_t in_stride, int cols, int batch, std::uint32_t* x, std::size_t xs,
+                         int ksteps, float* xscale) {
     const int nblocks = int8_blocks(ksteps);
     const __m128i offset = _mm_set1_epi8(static_cast<char>(0x80));
     for (int b = 0; b < batch; ++b) {

@@ -19,8 +19,8 @@ namespace {
 // each broadcast activation is used P times. The k range is cut into Op::kBlock blocks whose partial sums
 // are folded into fp32 totals (blocked summation for fp32/bf16, per-block activation scales for int8).
 template <class Op, int P, int B>
-inline void micro(const MatView& w, int panel0, const std::uint32_t* x, std::size_t xs, const float* xscale,
-                  float* y, std::size_t ys) {
+inline void micro(const MatView& w, int panel0, const std::uint32_t* x, std::size_t xs, const float* xscale, float* y,
+                  std::size_t ys) {
     // Block totals live in memory (touched once per block) so that all 32 vector registers can hold the
     // P x B accumulators, the broadcasts and the weight vectors of the hot loop.
     alignas(64) float total[P][B][16];
@@ -54,8 +54,8 @@ inline void micro(const MatView& w, int panel0, const std::uint32_t* x, std::siz
         for (int p = 0; p < P; ++p)
 #pragma GCC unroll 8
             for (int b = 0; b < B; ++b) {
-                _mm512_store_ps(total[p][b], Op::fold(_mm512_load_ps(total[p][b]), acc[p][b], w, panel0 + p, j,
-                                                      nblocks, xscale, b));
+                _mm512_store_ps(total[p][b],
+                                Op::fold(_mm512_load_ps(total[p][b]), acc[p][b], w, panel0 + p, j, nblocks, xscale, b));
             }
         __asm__ volatile("" : : "r"(&total[0][0][0]) : "memory");
     }
@@ -92,17 +92,33 @@ inline void panels_loop(const MatView& w, int p_begin, int p_end, const std::uin
 }
 
 template <class Op>
-inline void chunk(const MatView& w, int p_begin, int p_end, const std::uint32_t* x, std::size_t xs,
-                  const float* xscale, int batch, float* y, std::size_t ys) {
+inline void chunk(const MatView& w, int p_begin, int p_end, const std::uint32_t* x, std::size_t xs, const float* xscale,
+                  int batch, float* y, std::size_t ys) {
     switch (batch) {
-    case 1: panels_loop<Op, 1>(w, p_begin, p_end, x, xs, xscale, y, ys); break;
-    case 2: panels_loop<Op, 2>(w, p_begin, p_end, x, xs, xscale, y, ys); break;
-    case 3: panels_loop<Op, 3>(w, p_begin, p_end, x, xs, xscale, y, ys); break;
-    case 4: panels_loop<Op, 4>(w, p_begin, p_end, x, xs, xscale, y, ys); break;
-    case 5: panels_loop<Op, 5>(w, p_begin, p_end, x, xs, xscale, y, ys); break;
-    case 6: panels_loop<Op, 6>(w, p_begin, p_end, x, xs, xscale, y, ys); break;
-    case 7: panels_loop<Op, 7>(w, p_begin, p_end, x, xs, xscale, y, ys); break;
-    default: panels_loop<Op, 8>(w, p_begin, p_end, x, xs, xscale, y, ys); break;
+        case 1:
+            panels_loop<Op, 1>(w, p_begin, p_end, x, xs, xscale, y, ys);
+            break;
+        case 2:
+            panels_loop<Op, 2>(w, p_begin, p_end, x, xs, xscale, y, ys);
+            break;
+        case 3:
+            panels_loop<Op, 3>(w, p_begin, p_end, x, xs, xscale, y, ys);
+            break;
+        case 4:
+            panels_loop<Op, 4>(w, p_begin, p_end, x, xs, xscale, y, ys);
+            break;
+        case 5:
+            panels_loop<Op, 5>(w, p_begin, p_end, x, xs, xscale, y, ys);
+            break;
+        case 6:
+            panels_loop<Op, 6>(w, p_begin, p_end, x, xs, xscale, y, ys);
+            break;
+        case 7:
+            panels_loop<Op, 7>(w, p_begin, p_end, x, xs, xscale, y, ys);
+            break;
+        default:
+            panels_loop<Op, 8>(w, p_begin, p_end, x, xs, xscale, y, ys);
+            break;
     }
 }
 

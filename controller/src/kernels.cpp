@@ -48,9 +48,12 @@ float from_bf16(std::uint16_t v) noexcept {
 
 int ksteps_for(Precision precision, int cols) noexcept {
     switch (precision) {
-    case Precision::fp32: return cols;
-    case Precision::bf16: return (cols + 1) / 2;
-    case Precision::int8: return (cols + 3) / 4;
+        case Precision::fp32:
+            return cols;
+        case Precision::bf16:
+            return (cols + 1) / 2;
+        case Precision::int8:
+            return (cols + 3) / 4;
     }
     return cols;
 }
@@ -70,7 +73,8 @@ void portable_matmul(const MatView& w, const std::uint32_t* x, std::size_t xs, i
             float total[16] = {};
             for (int j = 0; j < nblocks; ++j) {
                 Acc part[16] = {};
-                for (int k = j * block; k < std::min(w.ksteps, (j + 1) * block); ++k) dot(part, panel + k * 64, x[b * xs + k]);
+                for (int k = j * block; k < std::min(w.ksteps, (j + 1) * block); ++k)
+                    dot(part, panel + k * 64, x[b * xs + k]);
                 for (int i = 0; i < 16; ++i) total[i] = fold(total[i], part[i], p, j, nblocks, b, i);
             }
             for (int i = 0; i < n; ++i) y[b * ys + row0 + i] = finish(total[i], row0 + i) + w.bias[row0 + i];
@@ -129,8 +133,8 @@ void matmul_int8_portable(const MatView& w, const std::uint32_t* x, std::size_t 
         [&w](float total, int row) { return total * w.scale[row]; });
 }
 
-void prepare_f32_portable(const float* in, std::size_t in_stride, int cols, int batch, std::uint32_t* x,
-                          std::size_t xs, int, float*) {
+void prepare_f32_portable(const float* in, std::size_t in_stride, int cols, int batch, std::uint32_t* x, std::size_t xs,
+                          int, float*) {
     for (int b = 0; b < batch; ++b) std::memcpy(x + b * xs, in + b * in_stride, static_cast<std::size_t>(cols) * 4);
 }
 
@@ -178,69 +182,76 @@ PackedMatrix::PackedMatrix(const float* w, int rows, int cols, std::size_t row_s
     if (bias) std::copy(bias, bias + rows, bias_.begin());
     auto weight = [&](int r, int c) { return w[r * row_stride + c]; };
     switch (precision) {
-    case Precision::fp32:
-        for (int r = 0; r < rows; ++r) {
-            float* panel = reinterpret_cast<float*>(data_.data() + (r / 16) * pstride);
-            for (int c = 0; c < cols; ++c) panel[c * 16 + r % 16] = weight(r, c);
-        }
-        break;
-    case Precision::bf16:
-        for (int r = 0; r < rows; ++r) {
-            auto* panel = reinterpret_cast<std::uint16_t*>(data_.data() + (r / 16) * pstride);
-            for (int c = 0; c < cols; ++c) panel[(c / 2) * 32 + (r % 16) * 2 + c % 2] = to_bf16(weight(r, c));
-        }
-        break;
-    case Precision::int8: {
-        const int nblocks = int8_blocks(ksteps_);
-        scale_.assign(static_cast<std::size_t>(panels_) * 16, 0.0f);
-        row_sum_.assign(static_cast<std::size_t>(panels_) * nblocks * 16, 0);
-        for (int r = 0; r < rows; ++r) {
-            float amax = 0.0f;
-            for (int c = 0; c < cols; ++c) amax = std::max(amax, std::fabs(weight(r, c)));
-            const float scale = amax > 0.0f ? amax / 127.0f : 1.0f;
-            scale_[r] = scale;
-            auto* panel = reinterpret_cast<std::int8_t*>(data_.data() + (r / 16) * pstride);
-            for (int c = 0; c < cols; ++c) {
-                const auto q = static_cast<std::int8_t>(std::clamp(std::nearbyint(weight(r, c) / scale), -127.0f, 127.0f));
-                panel[(c / 4) * 64 + (r % 16) * 4 + c % 4] = q;
-                // VPDPBUSD sees activations as q + 128: each block's sum removes 128 * sum(weights) exactly.
-                row_sum_[((r / 16) * static_cast<std::size_t>(nblocks) + c / (4 * kInt8Block)) * 16 + r % 16] += 128 * q;
+        case Precision::fp32:
+            for (int r = 0; r < rows; ++r) {
+                float* panel = reinterpret_cast<float*>(data_.data() + (r / 16) * pstride);
+                for (int c = 0; c < cols; ++c) panel[c * 16 + r % 16] = weight(r, c);
             }
+            break;
+        case Precision::bf16:
+            for (int r = 0; r < rows; ++r) {
+                auto* panel = reinterpret_cast<std::uint16_t*>(data_.data() + (r / 16) * pstride);
+                for (int c = 0; c < cols; ++c) panel[(c / 2) * 32 + (r % 16) * 2 + c % 2] = to_bf16(weight(r, c));
+            }
+            break;
+        case Precision::int8: {
+            const int nblocks = int8_blocks(ksteps_);
+            scale_.assign(static_cast<std::size_t>(panels_) * 16, 0.0f);
+            row_sum_.assign(static_cast<std::size_t>(panels_) * nblocks * 16, 0);
+            for (int r = 0; r < rows; ++r) {
+                float amax = 0.0f;
+                for (int c = 0; c < cols; ++c) amax = std::max(amax, std::fabs(weight(r, c)));
+                const float scale = amax > 0.0f ? amax / 127.0f : 1.0f;
+                scale_[r] = scale;
+                auto* panel = reinterpret_cast<std::int8_t*>(data_.data() + (r / 16) * pstride);
+                for (int c = 0; c < cols; ++c) {
+                    const auto q =
+                        static_cast<std::int8_t>(std::clamp(std::nearbyint(weight(r, c) / scale), -127.0f, 127.0f));
+                    panel[(c / 4) * 64 + (r % 16) * 4 + c % 4] = q;
+                    // VPDPBUSD sees activations as q + 128: each block's sum removes 128 * sum(weights) exactly.
+                    row_sum_[((r / 16) * static_cast<std::size_t>(nblocks) + c / (4 * kInt8Block)) * 16 + r % 16] +=
+                        128 * q;
+                }
+            }
+            break;
         }
-        break;
-    }
     }
     const CpuKernels& cpu = cpu_kernels();
     switch (precision) {
-    case Precision::fp32:
-        matmul_ = matmul_f32_portable;
-        prepare_ = prepare_f32_portable;
+        case Precision::fp32:
+            matmul_ = matmul_f32_portable;
+            prepare_ = prepare_f32_portable;
 #if defined(I2A_HAVE_AVX512_F32)
-        if (allow_simd && cpu.f32) matmul_ = matmul_f32_avx512, simd_ = true;
+            if (allow_simd && cpu.f32) matmul_ = matmul_f32_avx512, simd_ = true;
 #endif
-        break;
-    case Precision::bf16:
-        matmul_ = matmul_bf16_portable;
-        prepare_ = prepare_bf16_portable;
+            break;
+        case Precision::bf16:
+            matmul_ = matmul_bf16_portable;
+            prepare_ = prepare_bf16_portable;
 #if defined(I2A_HAVE_AVX512_BF16)
-        if (allow_simd && cpu.bf16) matmul_ = matmul_bf16_avx512, prepare_ = prepare_bf16_avx512, simd_ = true;
+            if (allow_simd && cpu.bf16) matmul_ = matmul_bf16_avx512, prepare_ = prepare_bf16_avx512, simd_ = true;
 #endif
-        break;
-    case Precision::int8:
-        matmul_ = matmul_int8_portable;
-        prepare_ = prepare_int8_portable;
+            break;
+        case Precision::int8:
+            matmul_ = matmul_int8_portable;
+            prepare_ = prepare_int8_portable;
 #if defined(I2A_HAVE_AVX512_INT8)
-        if (allow_simd && cpu.int8) matmul_ = matmul_int8_avx512, prepare_ = prepare_int8_avx512, simd_ = true;
+            if (allow_simd && cpu.int8) matmul_ = matmul_int8_avx512, prepare_ = prepare_int8_avx512, simd_ = true;
 #endif
-        break;
+            break;
     }
     (void)cpu;
     (void)allow_simd;
 }
 
 MatView PackedMatrix::view() const noexcept {
-    return MatView{data_.data(), bias_.data(), scale_.empty() ? nullptr : scale_.data(),
-                   row_sum_.empty() ? nullptr : row_sum_.data(), rows_, panels_, ksteps_};
+    return MatView{data_.data(),
+                   bias_.data(),
+                   scale_.empty() ? nullptr : scale_.data(),
+                   row_sum_.empty() ? nullptr : row_sum_.data(),
+                   rows_,
+                   panels_,
+                   ksteps_};
 }
 
 std::size_t PackedMatrix::bytes() const noexcept {

@@ -27,9 +27,13 @@ struct AlignedAllocator {
     }
     void deallocate(T* p, std::size_t) noexcept { std::free(p); }
     template <class U>
-    bool operator==(const AlignedAllocator<U>&) const noexcept { return true; }
+    bool operator==(const AlignedAllocator<U>&) const noexcept {
+        return true;
+    }
     template <class U>
-    bool operator!=(const AlignedAllocator<U>&) const noexcept { return false; }
+    bool operator!=(const AlignedAllocator<U>&) const noexcept {
+        return false;
+    }
 };
 
 template <class T>
@@ -49,7 +53,7 @@ int ksteps_for(Precision precision, int cols) noexcept;
 
 /// A weight matrix packed in 16-row panels (see kernel_api.hpp) with its bias and quantisation data.
 class PackedMatrix {
-public:
+  public:
     PackedMatrix() = default;
     /// Packs rows x cols weights `w` (row r at w + r * row_stride) and `bias` (rows floats, or null).
     PackedMatrix(const float* w, int rows, int cols, std::size_t row_stride, const float* bias, Precision precision,
@@ -65,7 +69,9 @@ public:
     int scale_stride() const noexcept { return precision_ == Precision::int8 ? int8_blocks(ksteps_) : 1; }
     /// Bytes a product reads: packed weights, bias and int8 scales.
     std::size_t bytes() const noexcept;
-    std::uint64_t macs() const noexcept { return static_cast<std::uint64_t>(rows_) * static_cast<std::uint64_t>(cols_); }
+    std::uint64_t macs() const noexcept {
+        return static_cast<std::uint64_t>(rows_) * static_cast<std::uint64_t>(cols_);
+    }
 
     /// Converts `batch` input rows into activation words (`xs` words per row) and scales (scale_stride() per row).
     void prepare(const float* in, std::size_t in_stride, int batch, std::uint32_t* x, std::size_t xs,
@@ -78,7 +84,7 @@ public:
         matmul_(view(), x, xs, xscale, batch, y, ys);
     }
 
-private:
+  private:
     Precision precision_ = Precision::fp32;
     bool simd_ = false;
     int rows_ = 0;

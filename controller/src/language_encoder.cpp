@@ -32,8 +32,8 @@ bool word_char(unsigned char c) noexcept {
 
 HashingEncoder::HashingEncoder(std::size_t dim) : dim_(dim) {
     if (dim == 0 || dim > Setpoint::kCapacity) {
-        throw ConfigError("", 0, "embed_dim", "hashing encoder size must be in [1, " +
-                                                  std::to_string(Setpoint::kCapacity) + "]");
+        throw ConfigError("", 0, "embed_dim",
+                          "hashing encoder size must be in [1, " + std::to_string(Setpoint::kCapacity) + "]");
     }
 }
 

@@ -18,9 +18,9 @@ enum class LayerKind {
 struct LayerSpec {
     std::string name;
     LayerKind kind = LayerKind::dense;
-    int in = 0;      ///< input features (conv: input channels; block: total over groups)
-    int out = 0;     ///< output features (conv: output channels)
-    int groups = 1;  ///< blocks of a block-diagonal layer
+    int in = 0;         ///< input features (conv: input channels; block: total over groups)
+    int out = 0;        ///< output features (conv: output channels)
+    int groups = 1;     ///< blocks of a block-diagonal layer
     bool norm = false;  ///< followed by RMSNorm (<name>.norm.scale [out]) and SiLU
     bool step = true;   ///< read by a control step (the value head is optional)
 };
@@ -46,11 +46,14 @@ inline std::vector<LayerSpec> model_layers(const HyperParams& hp) {
     l.push_back({"rssm.post.0", LayerKind::dense, D + hp.token_dim() + H, H, 1, true, true});
     l.push_back({"rssm.post.out", LayerKind::dense, H, hp.latent_dim(), 1, false, true});
     const int F = hp.feature_dim();
-    for (int i = 0; i < hp.actor_layers; ++i) l.push_back({"actor." + std::to_string(i), LayerKind::dense, i ? U : F, U, 1, true, true});
+    for (int i = 0; i < hp.actor_layers; ++i)
+        l.push_back({"actor." + std::to_string(i), LayerKind::dense, i ? U : F, U, 1, true, true});
     l.push_back({"actor.out", LayerKind::dense, U, hp.actor_out_dim(), 1, false, true});
-    for (int i = 0; i < hp.stop_layers; ++i) l.push_back({"stop." + std::to_string(i), LayerKind::dense, i ? U : F, U, 1, true, true});
+    for (int i = 0; i < hp.stop_layers; ++i)
+        l.push_back({"stop." + std::to_string(i), LayerKind::dense, i ? U : F, U, 1, true, true});
     l.push_back({"stop.out", LayerKind::dense, U, 1, 1, false, true});
-    for (int i = 0; i < hp.value_layers; ++i) l.push_back({"value." + std::to_string(i), LayerKind::dense, i ? U : F, U, 1, true, false});
+    for (int i = 0; i < hp.value_layers; ++i)
+        l.push_back({"value." + std::to_string(i), LayerKind::dense, i ? U : F, U, 1, true, false});
     l.push_back({"value.out", LayerKind::dense, U, hp.value_bins, 1, false, false});
     return l;
 }

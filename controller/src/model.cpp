@@ -28,9 +28,12 @@ std::uint64_t detail::BlockLayer::macs() const noexcept {
 
 const char* to_string(Precision precision) noexcept {
     switch (precision) {
-    case Precision::fp32: return "fp32";
-    case Precision::bf16: return "bf16";
-    case Precision::int8: return "int8";
+        case Precision::fp32:
+            return "fp32";
+        case Precision::bf16:
+            return "bf16";
+        case Precision::int8:
+            return "int8";
     }
     return "?";
 }
@@ -91,7 +94,11 @@ struct Packer {
         const Tensor& weight = w.at(l.name + ".weight");
         ConvLayer c{PackedMatrix(weight.data.data(), l.out, l.in * 16, static_cast<std::size_t>(l.in) * 16,
                                  w.at(l.name + ".bias").data.data(), options.precision, options.allow_simd),
-                    norm_of(l), l.in, l.out, in_w, in_h};
+                    norm_of(l),
+                    l.in,
+                    l.out,
+                    in_w,
+                    in_h};
         return c;
     }
 };
@@ -112,8 +119,10 @@ std::shared_ptr<const Model> Model::create(const HyperParams& hp, const Weights&
     int img_w = hp.image_width, img_h = hp.image_height;
     for (const auto& l : detail::model_layers(hp)) {
         const std::string& n = l.name;
-        if (n == "lang.proj") impl->lang_proj = pk.dense(l);
-        else if (n.rfind("enc.mlp.", 0) == 0) impl->enc.push_back(pk.dense(l));
+        if (n == "lang.proj")
+            impl->lang_proj = pk.dense(l);
+        else if (n.rfind("enc.mlp.", 0) == 0)
+            impl->enc.push_back(pk.dense(l));
         else if (n.rfind("enc.cnn.", 0) == 0) {
             impl->cnn.push_back(pk.conv(l, img_w, img_h));
             const ConvLayer& c = impl->cnn.back();
@@ -121,25 +130,40 @@ std::shared_ptr<const Model> Model::create(const HyperParams& hp, const Weights&
             impl->max_conv_words = std::max(impl->max_conv_words, pixels * c.matrix.ksteps());
             impl->max_conv_cols = std::max(impl->max_conv_cols, pixels * c.matrix.cols());
             impl->max_conv_scales = std::max(impl->max_conv_scales, pixels * c.matrix.scale_stride());
-            impl->max_fmap = std::max({impl->max_fmap, pixels * c.out_channels,
-                                       static_cast<std::size_t>(img_w) * img_h * c.in_channels});
+            impl->max_fmap = std::max(
+                {impl->max_fmap, pixels * c.out_channels, static_cast<std::size_t>(img_w) * img_h * c.in_channels});
             img_w /= 2;
             img_h /= 2;
-        } else if (n == "rssm.dynin0") impl->dynin[0] = pk.dense(l);
-        else if (n == "rssm.dynin1") impl->dynin[1] = pk.dense(l);
-        else if (n == "rssm.dynin2") impl->dynin[2] = pk.dense(l);
-        else if (n == "rssm.dynin3") impl->dynin[3] = pk.dense(l);
-        else if (n == "rssm.dynhid") impl->dynhid = pk.block(l);
-        else if (n == "rssm.dyngru") impl->dyngru = pk.block(l);
-        else if (n == "rssm.post.0") impl->post0 = pk.dense(l);
-        else if (n == "rssm.post.out") impl->post_out = pk.dense(l);
-        else if (n == "actor.out") impl->actor_out = pk.dense(l);
-        else if (n == "stop.out") impl->stop_out = pk.dense(l);
-        else if (n == "value.out") impl->value_out = pk.dense(l);
-        else if (n.rfind("actor.", 0) == 0) impl->actor.push_back(pk.dense(l));
-        else if (n.rfind("stop.", 0) == 0) impl->stop.push_back(pk.dense(l));
-        else if (n.rfind("value.", 0) == 0) impl->value.push_back(pk.dense(l));
-        else throw Error("controller: layer '" + n + "' has no place in the model");
+        } else if (n == "rssm.dynin0")
+            impl->dynin[0] = pk.dense(l);
+        else if (n == "rssm.dynin1")
+            impl->dynin[1] = pk.dense(l);
+        else if (n == "rssm.dynin2")
+            impl->dynin[2] = pk.dense(l);
+        else if (n == "rssm.dynin3")
+            impl->dynin[3] = pk.dense(l);
+        else if (n == "rssm.dynhid")
+            impl->dynhid = pk.block(l);
+        else if (n == "rssm.dyngru")
+            impl->dyngru = pk.block(l);
+        else if (n == "rssm.post.0")
+            impl->post0 = pk.dense(l);
+        else if (n == "rssm.post.out")
+            impl->post_out = pk.dense(l);
+        else if (n == "actor.out")
+            impl->actor_out = pk.dense(l);
+        else if (n == "stop.out")
+            impl->stop_out = pk.dense(l);
+        else if (n == "value.out")
+            impl->value_out = pk.dense(l);
+        else if (n.rfind("actor.", 0) == 0)
+            impl->actor.push_back(pk.dense(l));
+        else if (n.rfind("stop.", 0) == 0)
+            impl->stop.push_back(pk.dense(l));
+        else if (n.rfind("value.", 0) == 0)
+            impl->value.push_back(pk.dense(l));
+        else
+            throw Error("controller: layer '" + n + "' has no place in the model");
     }
     impl->max_ksteps = pk.max_ksteps;
     impl->max_scale_stride = pk.max_scale_stride;

@@ -72,12 +72,12 @@ struct Model::Impl {
     detail::DenseLayer actor_out;
     detail::DenseLayer stop_out;
     detail::DenseLayer value_out;
-    int max_ksteps = 0;          ///< largest ksteps of any dense or block matrix
-    int max_scale_stride = 1;    ///< largest activation scales per item of any dense or block matrix
-    std::size_t max_conv_scales = 0; ///< largest activation scales of one agent's conv layer
-    std::size_t max_conv_words = 0;  ///< largest im2col activation words of one agent's conv layer
-    std::size_t max_conv_cols = 0;   ///< largest im2col floats of one agent's conv layer
-    std::size_t max_fmap = 0;        ///< largest feature map floats of one agent
+    int max_ksteps = 0;               ///< largest ksteps of any dense or block matrix
+    int max_scale_stride = 1;         ///< largest activation scales per item of any dense or block matrix
+    std::size_t max_conv_scales = 0;  ///< largest activation scales of one agent's conv layer
+    std::size_t max_conv_words = 0;   ///< largest im2col activation words of one agent's conv layer
+    std::size_t max_conv_cols = 0;    ///< largest im2col floats of one agent's conv layer
+    std::size_t max_fmap = 0;         ///< largest feature map floats of one agent
 };
 
 }  // namespace i2a::controller

@@ -16,7 +16,7 @@ inline std::uint64_t splitmix64(std::uint64_t& state) noexcept {
 
 /// xoshiro256** seeded through splitmix64. Trivially copyable, allocation-free.
 class Rng {
-public:
+  public:
     explicit Rng(std::uint64_t seed = 1) noexcept { reseed(seed); }
 
     void reseed(std::uint64_t seed) noexcept {
@@ -46,7 +46,7 @@ public:
         return std::sqrt(-2.0 * std::log(u1)) * std::cos(6.283185307179586 * u2);
     }
 
-private:
+  private:
     static std::uint64_t rotl(std::uint64_t x, int k) noexcept { return (x << k) | (x >> (64 - k)); }
     std::uint64_t s_[4]{};
 };

@@ -101,20 +101,24 @@ SafetensorsContents read_safetensors(const std::string& path) {
         for (const auto& d : t["shape"]) {
             if (!d.is_number_unsigned()) fail(path, where + "shape holds a value that is not a non-negative integer");
             const auto v = d.get<std::uint64_t>();
-            if (v != 0 && numel > std::numeric_limits<std::uint64_t>::max() / 8 / v) fail(path, where + "shape too large");
+            if (v != 0 && numel > std::numeric_limits<std::uint64_t>::max() / 8 / v)
+                fail(path, where + "shape too large");
             numel *= v;
             raw.shape.push_back(static_cast<std::int64_t>(v));
         }
         const auto begin = t["data_offsets"][0].get<std::uint64_t>();
         const auto end = t["data_offsets"][1].get<std::uint64_t>();
-        if (begin > end) fail(path, where + "data_offsets [" + std::to_string(begin) + ", " + std::to_string(end) + "] are reversed");
+        if (begin > end)
+            fail(path,
+                 where + "data_offsets [" + std::to_string(begin) + ", " + std::to_string(end) + "] are reversed");
         if (end > data_size) {
             fail(path, where + "data_offsets [" + std::to_string(begin) + ", " + std::to_string(end) +
                            "] run past the end of the data (" + std::to_string(data_size) + " bytes): truncated file");
         }
         if (end - begin != numel * elem) {
             fail(path, where + "shape " + shape_text(raw.shape) + " of " + raw.dtype + " needs " +
-                           std::to_string(numel * elem) + " bytes but data_offsets give " + std::to_string(end - begin));
+                           std::to_string(numel * elem) + " bytes but data_offsets give " +
+                           std::to_string(end - begin));
         }
         raw.bytes.resize(end - begin);
         in.seekg(static_cast<std::streamoff>(8 + header_len + begin));

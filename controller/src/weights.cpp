@@ -66,11 +66,15 @@ std::vector<TensorSpec> tensor_specs(const HyperParams& hp) {
     specs.push_back({detail::null_embedding_name(), {hp.embed_dim}});
     for (const auto& l : detail::model_layers(hp)) {
         switch (l.kind) {
-        case detail::LayerKind::dense: specs.push_back({l.name + ".weight", {l.out, l.in}}); break;
-        case detail::LayerKind::block:
-            specs.push_back({l.name + ".weight", {l.groups, l.out / l.groups, l.in / l.groups}});
-            break;
-        case detail::LayerKind::conv: specs.push_back({l.name + ".weight", {l.out, l.in, 4, 4}}); break;
+            case detail::LayerKind::dense:
+                specs.push_back({l.name + ".weight", {l.out, l.in}});
+                break;
+            case detail::LayerKind::block:
+                specs.push_back({l.name + ".weight", {l.groups, l.out / l.groups, l.in / l.groups}});
+                break;
+            case detail::LayerKind::conv:
+                specs.push_back({l.name + ".weight", {l.out, l.in, 4, 4}});
+                break;
         }
         specs.push_back({l.name + ".bias", {l.out}});
         if (l.norm) specs.push_back({l.name + ".norm.scale", {l.out}});
@@ -140,15 +144,18 @@ void Weights::validate(const HyperParams& hp, const std::string& origin) const {
         if (t.shape != spec.shape) {
             throw Error(where + "has shape " + shape_text(t.shape) + ", expected " + shape_text(spec.shape));
         }
-        if (t.data.size() != t.numel()) throw Error(where + "holds " + std::to_string(t.data.size()) + " values for shape " + shape_text(t.shape));
+        if (t.data.size() != t.numel())
+            throw Error(where + "holds " + std::to_string(t.data.size()) + " values for shape " + shape_text(t.shape));
         for (std::size_t i = 0; i < t.data.size(); ++i) {
             if (!std::isfinite(t.data[i])) {
-                throw Error(where + "holds a non-finite value (" + std::to_string(t.data[i]) + ") at flat index " + std::to_string(i));
+                throw Error(where + "holds a non-finite value (" + std::to_string(t.data[i]) + ") at flat index " +
+                            std::to_string(i));
             }
         }
     }
     for (const auto& [name, t] : tensors_) {
-        if (!expected.count(name) && !ignored(name)) throw Error(origin + ": tensor '" + name + "': unknown to this model");
+        if (!expected.count(name) && !ignored(name))
+            throw Error(origin + ": tensor '" + name + "': unknown to this model");
     }
 }
 

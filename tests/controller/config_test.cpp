@@ -1,9 +1,10 @@
 // The `controller:` YAML section: values, relative weight paths and errors that name file, line and key.
+#include "i2a/controller/config.hpp"
+
 #include <gtest/gtest.h>
 
 #include <fstream>
 
-#include "i2a/controller/config.hpp"
 #include "i2a/core/error.hpp"
 #include "test_support.hpp"
 
@@ -16,7 +17,8 @@ namespace {
         (void)parse_controller_config(yaml, "scenario.yaml");
     } catch (const ConfigError& e) {
         if (e.key() != key) return ::testing::AssertionFailure() << "key '" << e.key() << "' in: " << e.what();
-        if (line > 0 && e.line() != line) return ::testing::AssertionFailure() << "line " << e.line() << " in: " << e.what();
+        if (line > 0 && e.line() != line)
+            return ::testing::AssertionFailure() << "line " << e.line() << " in: " << e.what();
         if (std::string(e.what()).find(needle) == std::string::npos) {
             return ::testing::AssertionFailure() << "'" << e.what() << "' lacks '" << needle << "'";
         }
@@ -76,7 +78,8 @@ TEST(ControllerConfig, Errors) {
     EXPECT_TRUE(config_error("controller:\n  preset: size7m\n" + env, "controller.preset", 2, "unknown preset"));
     EXPECT_TRUE(config_error("controller:\n" + env + "  precision: fp16\n", "controller.precision", 4, "int8"));
     EXPECT_TRUE(config_error("controller:\n" + env + "  temperature: -1\n", "controller.temperature", 4, "positive"));
-    EXPECT_TRUE(config_error("controller:\n" + env + "  stop_treshold: 0.5\n", "controller.stop_treshold", 4, "unknown key"));
+    EXPECT_TRUE(
+        config_error("controller:\n" + env + "  stop_treshold: 0.5\n", "controller.stop_treshold", 4, "unknown key"));
     EXPECT_TRUE(config_error("controller:\n  actions: {discrete: 4}\n", "controller", 0, "missing 'observation'"));
     EXPECT_TRUE(config_error("controller:\n" + env + "  sizes:\n    blocks: 7\n", "controller.sizes.blocks", 5,
                              "divide deter"));

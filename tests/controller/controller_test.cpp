@@ -1,11 +1,12 @@
 // Behaviour of the controller a user relies on: instruction bookkeeping, strict mode, the null embedding,
 // the stop head, seeded sampling, batching and refusals.
+#include "i2a/controller/controller.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <cstring>
 
-#include "i2a/controller/controller.hpp"
 #include "i2a/controller/language_encoder.hpp"
 #include "i2a/core/error.hpp"
 #include "test_support.hpp"
@@ -30,7 +31,8 @@ ControllerOptions deterministic(float stop_threshold = 0.5f) {
 
 bool same(const StepResult& a, const StepResult& b) {
     return a.status == b.status && a.action.discrete == b.action.discrete &&
-           std::memcmp(a.action.continuous.data(), b.action.continuous.data(), sizeof(float) * Action::kMaxContinuous) == 0 &&
+           std::memcmp(a.action.continuous.data(), b.action.continuous.data(),
+                       sizeof(float) * Action::kMaxContinuous) == 0 &&
            a.p_stop == b.p_stop && a.instruction_in_force == b.instruction_in_force && a.stopped == b.stopped &&
            a.noop == b.noop;
 }

@@ -60,7 +60,7 @@ TEST(HashingEncoder, Errors) {
 
 // A stand-in for a remote embeddings client: counts calls and can fail.
 class FakeEncoder final : public LanguageEncoder {
-public:
+  public:
     std::size_t dim() const noexcept override { return 8; }
     std::string name() const override { return "fake"; }
     EncodeResult encode(std::string_view text, float* out) noexcept override {

@@ -63,7 +63,8 @@ TEST_P(ReducedPrecision, CloseToFp32AndSameGreedyActions) {
         std::sort(logits.rbegin(), logits.rend());
         double latent_margin = 1.0;
         for (int s = 0; s < hp.stoch; ++s) {
-            std::vector<double> p(out.post_probs.begin() + s * hp.classes, out.post_probs.begin() + (s + 1) * hp.classes);
+            std::vector<double> p(out.post_probs.begin() + s * hp.classes,
+                                  out.post_probs.begin() + (s + 1) * hp.classes);
             std::sort(p.rbegin(), p.rend());
             latent_margin = std::min(latent_margin, p[0] - p[1]);
         }
@@ -83,7 +84,8 @@ TEST_P(ReducedPrecision, CloseToFp32AndSameGreedyActions) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Precisions, ReducedPrecision,
-                         ::testing::Values(Tolerance{Precision::bf16, 2e-2, 3e-2}, Tolerance{Precision::int8, 5e-2, 5e-2}),
+                         ::testing::Values(Tolerance{Precision::bf16, 2e-2, 3e-2},
+                                           Tolerance{Precision::int8, 5e-2, 5e-2}),
                          [](const auto& p) { return std::string(to_string(p.param.precision)); });
 
 // Each precision's AVX-512 kernel against its portable kernel on odd shapes and batches (padding, masks, the
@@ -94,7 +96,8 @@ TEST(Kernels, SimdMatchesPortable) {
     for (Precision p : {Precision::fp32, Precision::bf16, Precision::int8}) {
         for (auto [rows, cols, batch] : {std::tuple{1, 1, 1}, std::tuple{17, 3, 2}, std::tuple{33, 130, 5},
                                          std::tuple{200, 77, 8}, std::tuple{48, 300, 11}, std::tuple{129, 64, 20}}) {
-            std::vector<float> wt(static_cast<std::size_t>(rows) * cols), bias(rows), x(static_cast<std::size_t>(batch) * cols);
+            std::vector<float> wt(static_cast<std::size_t>(rows) * cols), bias(rows),
+                x(static_cast<std::size_t>(batch) * cols);
             for (auto& v : wt) v = nd(gen);
             for (auto& v : bias) v = nd(gen);
             for (auto& v : x) v = nd(gen);

@@ -12,7 +12,7 @@
 namespace i2a::controller::test {
 
 class ReferenceModel {
-public:
+  public:
     using Vec = std::vector<double>;
 
     ReferenceModel(const HyperParams& hp, const Weights& w) : hp_(hp), w_(w) { reset(); }
@@ -71,7 +71,8 @@ public:
             Vec gates(3 * Dg);
             for (int o = 0; o < 3 * Dg; ++o) {
                 double acc = gru_b[g * 3 * Dg + o];
-                for (int i = 0; i < Dg; ++i) acc += gru_w[(static_cast<std::size_t>(g) * 3 * Dg + o) * Dg + i] * u[g * Dg + i];
+                for (int i = 0; i < Dg; ++i)
+                    acc += gru_w[(static_cast<std::size_t>(g) * 3 * Dg + o) * Dg + i] * u[g * Dg + i];
                 gates[o] = acc;
             }
             for (int j = 0; j < Dg; ++j) {
@@ -162,13 +163,15 @@ public:
             double m = -1e300, sum = 0.0, ev = 0.0;
             for (double v : vl) m = std::max(m, v);
             for (double v : vl) sum += std::exp(v - m);
-            for (std::size_t i = 0; i < vl.size(); ++i) ev += std::exp(vl[i] - m) / sum * (-20.0 + 40.0 * i / (vl.size() - 1));
+            for (std::size_t i = 0; i < vl.size(); ++i)
+                ev += std::exp(vl[i] - m) / sum * (-20.0 + 40.0 * i / (vl.size() - 1));
             out.value = std::copysign(std::expm1(std::fabs(ev)), ev);
         }
         const int Ad = hp_.discrete_actions, Ac = hp_.continuous_actions;
         a_.assign(hp_.action_input_dim(), 0.0);
         if (Ad > 0) {
-            out.action = static_cast<int>(std::max_element(out.actor.begin(), out.actor.begin() + Ad) - out.actor.begin());
+            out.action =
+                static_cast<int>(std::max_element(out.actor.begin(), out.actor.begin() + Ad) - out.actor.begin());
             a_[out.action] = 1.0;
         }
         for (int i = 0; i < Ac; ++i) a_[Ad + i] = std::tanh(out.actor[Ad + i]);
@@ -179,7 +182,7 @@ public:
         return out;
     }
 
-private:
+  private:
     static double sig(double x) { return 1.0 / (1.0 + std::exp(-x)); }
 
     Vec linear(const std::string& n, const Vec& x) const {

@@ -55,10 +55,12 @@ TEST_P(ReferenceStep, MatchesPlainLoops) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Presets, ReferenceStep,
-                         ::testing::Values(Case{"tiny", false, true}, Case{"tiny", true, true}, Case{"size1m", false, true},
-                                           Case{"tiny", true, false}, Case{"size1m", false, false}),
+                         ::testing::Values(Case{"tiny", false, true}, Case{"tiny", true, true},
+                                           Case{"size1m", false, true}, Case{"tiny", true, false},
+                                           Case{"size1m", false, false}),
                          [](const auto& p) {
-                             return p.param.preset + (p.param.image ? "_image" : "") + (p.param.simd ? "_simd" : "_portable");
+                             return p.param.preset + (p.param.image ? "_image" : "") +
+                                    (p.param.simd ? "_simd" : "_portable");
                          });
 
 // Every layer of every preset, at its real shape, against a double-precision plain loop (fp32 weights).
@@ -72,21 +74,24 @@ TEST_P(ReferenceLayers, EveryLayerShape) {
     for (const auto& l : detail::model_layers(hp)) {
         if (l.kind == detail::LayerKind::conv) continue;  // covered by the image step above
         const int rows = l.out / l.groups, cols = l.in / l.groups;
-        std::vector<float> wt(static_cast<std::size_t>(rows) * cols), bias(rows), x(static_cast<std::size_t>(batch) * cols);
+        std::vector<float> wt(static_cast<std::size_t>(rows) * cols), bias(rows),
+            x(static_cast<std::size_t>(batch) * cols);
         for (auto& v : wt) v = nd(gen) / std::sqrt(static_cast<float>(cols));
         for (auto& v : bias) v = nd(gen) * 0.1f;
         for (auto& v : x) v = nd(gen);
         for (bool simd : {true, false}) {
             const detail::PackedMatrix m(wt.data(), rows, cols, cols, bias.data(), Precision::fp32, simd);
             std::vector<std::uint32_t> words(static_cast<std::size_t>(batch) * m.ksteps());
-            std::vector<float> scales(static_cast<std::size_t>(batch) * m.scale_stride()), y(static_cast<std::size_t>(batch) * rows);
+            std::vector<float> scales(static_cast<std::size_t>(batch) * m.scale_stride()),
+                y(static_cast<std::size_t>(batch) * rows);
             m.prepare(x.data(), cols, batch, words.data(), m.ksteps(), scales.data());
             m.multiply(words.data(), m.ksteps(), scales.data(), batch, y.data(), rows);
             std::vector<double> ref(y.size());
             for (int b = 0; b < batch; ++b)
                 for (int r = 0; r < rows; ++r) {
                     double acc = bias[r];
-                    for (int c = 0; c < cols; ++c) acc += static_cast<double>(wt[static_cast<std::size_t>(r) * cols + c]) * x[b * cols + c];
+                    for (int c = 0; c < cols; ++c)
+                        acc += static_cast<double>(wt[static_cast<std::size_t>(r) * cols + c]) * x[b * cols + c];
                     ref[b * rows + r] = acc;
                 }
             EXPECT_LT(normalised_error(y, ref, y.size()), 1e-6)
@@ -95,7 +100,8 @@ TEST_P(ReferenceLayers, EveryLayerShape) {
     }
 }
 
-INSTANTIATE_TEST_SUITE_P(Presets, ReferenceLayers, ::testing::Values("tiny", "size1m", "size12m", "size25m", "size50m"));
+INSTANTIATE_TEST_SUITE_P(Presets, ReferenceLayers,
+                         ::testing::Values("tiny", "size1m", "size12m", "size25m", "size50m"));
 
 }  // namespace
 }  // namespace i2a::controller::test

@@ -37,8 +37,10 @@ inline Weights perturbed_weights(const HyperParams& hp, std::uint64_t seed) {
     for (auto& [name, t] : w.tensors()) {
         const bool bias = name.size() > 5 && name.compare(name.size() - 5, 5, ".bias") == 0;
         const bool scale = name.find(".norm.scale") != std::string::npos;
-        if (bias) for (auto& v : t.data) v = nd(gen);
-        if (scale) for (auto& v : t.data) v = 1.0f + nd(gen);
+        if (bias)
+            for (auto& v : t.data) v = nd(gen);
+        if (scale)
+            for (auto& v : t.data) v = 1.0f + nd(gen);
     }
     return w;
 }
@@ -85,7 +87,7 @@ inline Setpoint instruction(std::uint64_t id, int dim, std::uint64_t seed) {
 
 /// A fresh directory under the system temp dir, removed with the object.
 class TempDir {
-public:
+  public:
     explicit TempDir(const std::string& tag) {
         path_ = std::filesystem::temp_directory_path() /
                 ("i2a-controller-" + tag + "-" + std::to_string(std::random_device{}()));
@@ -97,7 +99,7 @@ public:
     }
     std::string file(const std::string& name) const { return (path_ / name).string(); }
 
-private:
+  private:
     std::filesystem::path path_;
 };
 

@@ -1,4 +1,6 @@
 // Safetensors round trips and the one clear error of each malformed file.
+#include "i2a/controller/weights.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -9,7 +11,6 @@
 #include <nlohmann/json.hpp>
 
 #include "i2a/controller/controller.hpp"
-#include "i2a/controller/weights.hpp"
 #include "i2a/core/error.hpp"
 #include "test_support.hpp"
 
@@ -56,7 +57,7 @@ struct Parts {
 }
 
 class WeightsFile : public ::testing::Test {
-protected:
+  protected:
     HyperParams hp = sizes("tiny");
     TempDir dir{"weights"};
     std::string good = dir.file("good.safetensors");
@@ -148,7 +149,8 @@ TEST_F(WeightsFile, SizeMismatchBetweenShapeAndOffsets) {
     auto& off = p.header["lang.proj.bias"]["data_offsets"];
     off[1] = off[1].get<std::uint64_t>() - 4;
     write_all(bad, p.bytes());
-    EXPECT_TRUE(fails_with(bad, hp, "tensor 'lang.proj.bias': shape [32] of F32 needs 128 bytes but data_offsets give 124"));
+    EXPECT_TRUE(
+        fails_with(bad, hp, "tensor 'lang.proj.bias': shape [32] of F32 needs 128 bytes but data_offsets give 124"));
 }
 
 TEST_F(WeightsFile, OverlappingTensors) {

@@ -37,7 +37,7 @@ struct ModelOptions {
 
 /// The parameters, packed for inference. Immutable after creation; safe to share between threads.
 class Model {
-public:
+  public:
     /// Validates `weights` against `hp` and packs them. Throws i2a::Error naming the tensor at fault.
     static std::shared_ptr<const Model> create(const HyperParams& hp, const Weights& weights,
                                                const ModelOptions& options = {});
@@ -59,21 +59,21 @@ public:
     /// Internal to the controller library.
     const Impl& impl() const noexcept { return *impl_; }
 
-private:
+  private:
     explicit Model(std::unique_ptr<Impl> impl);
     std::unique_ptr<Impl> impl_;
 };
 
 /// Behaviour of a Controller. Plain data.
 struct ControllerOptions {
-    float temperature = 0.8f;    ///< tau in softmax(logits / tau) for discrete actions
-    float stop_threshold = 0.5f; ///< p_stop at or above this completes the instruction in force
-    bool strict = false;         ///< without an instruction in force, emit the no-op action
-    bool greedy = false;         ///< argmax discrete actions and mean continuous actions instead of sampling
-    bool latent_mode = false;    ///< each latent takes its most likely class instead of a posterior sample
-    bool compute_value = false;  ///< also run the value head and fill StepResult::value
-    std::int32_t noop_action = 0;///< discrete index of the no-op (continuous no-op is the zero vector)
-    std::uint64_t seed = 1;      ///< sampling seed; each agent derives its own stream from it
+    float temperature = 0.8f;      ///< tau in softmax(logits / tau) for discrete actions
+    float stop_threshold = 0.5f;   ///< p_stop at or above this completes the instruction in force
+    bool strict = false;           ///< without an instruction in force, emit the no-op action
+    bool greedy = false;           ///< argmax discrete actions and mean continuous actions instead of sampling
+    bool latent_mode = false;      ///< each latent takes its most likely class instead of a posterior sample
+    bool compute_value = false;    ///< also run the value head and fill StepResult::value
+    std::int32_t noop_action = 0;  ///< discrete index of the no-op (continuous no-op is the zero vector)
+    std::uint64_t seed = 1;        ///< sampling seed; each agent derives its own stream from it
 };
 
 /// Latent state and scratch memory for `agents` agents that share one Model.
@@ -82,7 +82,7 @@ struct ControllerOptions {
 /// thread steps a Controller (different Controllers may share a Model across threads). Neither copyable nor
 /// movable.
 class Controller {
-public:
+  public:
     /// Throws i2a::ConfigError when `agents` is 0 or an option is out of range (key names it).
     Controller(std::shared_ptr<const Model> model, const ControllerOptions& options, std::size_t agents = 1);
     ~Controller();
@@ -96,8 +96,8 @@ public:
     /// Steps all agents in one pass: `observations`, `setpoints` and `results` each hold agents() entries
     /// (`count` must equal agents()). An agent with bad input gets a refusal status and keeps its state; the
     /// others step normally. Returns ok, or the first refusal. Allocation-free.
-    [[nodiscard]] StepStatus step_batch(const Observation* observations, const Setpoint* setpoints,
-                                        StepResult* results, std::size_t count) noexcept;
+    [[nodiscard]] StepStatus step_batch(const Observation* observations, const Setpoint* setpoints, StepResult* results,
+                                        std::size_t count) noexcept;
 
     /// Starts a new episode for one agent: h, z, previous action and previous embedding are zeroed and the
     /// instruction bookkeeping is cleared. Its sampling stream continues. Allocation-free.
@@ -114,7 +114,7 @@ public:
 
     struct Workspace;
 
-private:
+  private:
     std::shared_ptr<const Model> model_;
     ControllerOptions options_;
     std::unique_ptr<Workspace> ws_;

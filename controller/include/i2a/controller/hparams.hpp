@@ -14,12 +14,12 @@ namespace i2a::controller {
 /// and for the tensor each field shapes.
 struct HyperParams {
     // World-model sizes (DreamerV3's deter/hidden/classes; `units` is the width of every MLP).
-    int deter = 512;    ///< h_t size; must be a multiple of `blocks`.
-    int hidden = 64;    ///< width of the core's input layers, the posterior layer and the language projection.
-    int units = 64;     ///< width of the encoder and head MLPs.
-    int stoch = 32;     ///< number of discrete latents in z_t.
-    int classes = 4;    ///< classes per discrete latent.
-    int blocks = 8;     ///< GRU blocks of the block-diagonal core.
+    int deter = 512;       ///< h_t size; must be a multiple of `blocks`.
+    int hidden = 64;       ///< width of the core's input layers, the posterior layer and the language projection.
+    int units = 64;        ///< width of the encoder and head MLPs.
+    int stoch = 32;        ///< number of discrete latents in z_t.
+    int classes = 4;       ///< classes per discrete latent.
+    int blocks = 8;        ///< GRU blocks of the block-diagonal core.
     float unimix = 0.01f;  ///< share of the uniform distribution mixed into each latent's softmax.
 
     // Layer counts.
@@ -30,8 +30,8 @@ struct HyperParams {
     int value_bins = 255;  ///< two-hot value bins on symlog scale, from -20 to 20.
 
     // Environment interface.
-    int obs_dim = 0;             ///< length of the vector observation (0: image only).
-    int image_width = 0;         ///< 0: no image input (no CNN).
+    int obs_dim = 0;      ///< length of the vector observation (0: image only).
+    int image_width = 0;  ///< 0: no image input (no CNN).
     int image_height = 0;
     int image_channels = 0;
     int cnn_depth = 0;           ///< channels of the first conv block; blocks use depth x {1, 2, 4, 8}.

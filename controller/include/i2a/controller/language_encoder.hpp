@@ -22,7 +22,7 @@ struct [[nodiscard]] EncodeResult {
 
 /// Maps text to a fixed-size embedding.
 class LanguageEncoder {
-public:
+  public:
     virtual ~LanguageEncoder() = default;
     /// Length of every embedding this encoder produces.
     virtual std::size_t dim() const noexcept = 0;
@@ -41,21 +41,21 @@ public:
 /// (hash mod dim) and the sign (bit 63 of the hash remixed by splitmix64). The vector is L2-normalised. Text
 /// with no word is an error. Stateless and thread-safe.
 class HashingEncoder final : public LanguageEncoder {
-public:
+  public:
     /// Throws i2a::ConfigError when `dim` is 0 or larger than Setpoint::kCapacity.
     explicit HashingEncoder(std::size_t dim = 384);
     std::size_t dim() const noexcept override { return dim_; }
     std::string name() const override;
     EncodeResult encode(std::string_view text, float* out) noexcept override;
 
-private:
+  private:
     std::size_t dim_;
 };
 
 /// Keeps the setpoint of the latest instruction and calls the encoder only when the instruction id changes.
 /// Not thread-safe: owned by the thread that receives instructions (the planner side of the mailbox).
 class InstructionEncoder {
-public:
+  public:
     /// `encoder` must outlive this object.
     explicit InstructionEncoder(LanguageEncoder& encoder) : encoder_(encoder) {}
 
@@ -69,7 +69,7 @@ public:
     /// Number of encoder calls made so far.
     std::size_t encode_calls() const noexcept { return calls_; }
 
-private:
+  private:
     LanguageEncoder& encoder_;
     Setpoint setpoint_{};
     bool have_id_ = false;

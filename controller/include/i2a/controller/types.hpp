@@ -58,13 +58,13 @@ static_assert(std::is_trivially_copyable_v<Action>);
 /// Why a step was refused. A refused step leaves that agent's latent state untouched.
 enum class StepStatus : std::uint8_t {
     ok = 0,
-    wrong_agent_count,        ///< step() on a multi-agent controller, or a batch of the wrong size
-    observation_size,         ///< features size differs from the model's obs_dim (or null data)
-    observation_not_finite,   ///< a feature is NaN or infinite
-    image_missing,            ///< the model has an image encoder and no image was given
-    image_shape,              ///< the image's width/height/channels differ from the model's
-    embedding_size,           ///< an active setpoint whose dim differs from the model's embed_dim
-    embedding_not_finite,     ///< an active setpoint whose embedding holds NaN or infinity
+    wrong_agent_count,       ///< step() on a multi-agent controller, or a batch of the wrong size
+    observation_size,        ///< features size differs from the model's obs_dim (or null data)
+    observation_not_finite,  ///< a feature is NaN or infinite
+    image_missing,           ///< the model has an image encoder and no image was given
+    image_shape,             ///< the image's width/height/channels differ from the model's
+    embedding_size,          ///< an active setpoint whose dim differs from the model's embed_dim
+    embedding_not_finite,    ///< an active setpoint whose embedding holds NaN or infinity
 };
 
 /// A short English description of a status, e.g. "observation has the wrong number of features".
@@ -74,12 +74,12 @@ const char* to_string(StepStatus status) noexcept;
 struct [[nodiscard]] StepResult {
     StepStatus status = StepStatus::ok;
     Action action{};
-    float p_stop = 0.0f;              ///< sigma(g(s_t, e_t)), in (0, 1); 0 when the strict mode held a no-op
-    float value = 0.0f;               ///< value estimate, when ControllerOptions::compute_value is set (else 0)
-    std::uint64_t instruction_id = 0; ///< the instruction that conditioned this step (0 when none)
-    bool instruction_in_force = false;///< an active, not yet completed instruction conditioned this step
-    bool stopped = false;             ///< p_stop crossed the threshold at this step: the instruction is complete
-    bool noop = false;                ///< strict mode emitted the no-op action (no instruction in force)
+    float p_stop = 0.0f;                ///< sigma(g(s_t, e_t)), in (0, 1); 0 when the strict mode held a no-op
+    float value = 0.0f;                 ///< value estimate, when ControllerOptions::compute_value is set (else 0)
+    std::uint64_t instruction_id = 0;   ///< the instruction that conditioned this step (0 when none)
+    bool instruction_in_force = false;  ///< an active, not yet completed instruction conditioned this step
+    bool stopped = false;               ///< p_stop crossed the threshold at this step: the instruction is complete
+    bool noop = false;                  ///< strict mode emitted the no-op action (no instruction in force)
 
     bool ok() const noexcept { return status == StepStatus::ok; }
 };

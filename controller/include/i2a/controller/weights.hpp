@@ -36,7 +36,7 @@ enum class FileDtype { f32, bf16 };
 
 /// The parameters of one model. Not thread-safe for writing; concurrent reads are fine.
 class Weights {
-public:
+  public:
     Weights() = default;
 
     /// Seeded initialisation: weights ~ truncated N(0, 1/fan_in), biases 0, norm scales 1, null embedding
@@ -68,7 +68,7 @@ public:
     /// Sizes these weights were made or loaded for.
     const HyperParams& hparams() const noexcept { return hp_; }
 
-private:
+  private:
     std::map<std::string, Tensor> tensors_;
     std::map<std::string, std::string> metadata_;
     HyperParams hp_{};
