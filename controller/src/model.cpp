@@ -1,5 +1,6 @@
 // Packs validated weights into the layers of Model::Impl, and accounts for what a step reads.
 #include <algorithm>
+#include <map>
 
 #include "i2a/controller/controller.hpp"
 #include "i2a/core/error.hpp"
@@ -13,18 +14,6 @@ using detail::BlockLayer;
 using detail::ConvLayer;
 using detail::DenseLayer;
 using detail::PackedMatrix;
-
-std::size_t detail::BlockLayer::bytes() const noexcept {
-    std::size_t b = norm_scale.size() * sizeof(float);
-    for (const auto& m : blocks) b += m.bytes();
-    return b;
-}
-
-std::uint64_t detail::BlockLayer::macs() const noexcept {
-    std::uint64_t n = 0;
-    for (const auto& m : blocks) n += m.macs();
-    return n;
-}
 
 const char* to_string(Precision precision) noexcept {
     switch (precision) {
@@ -117,53 +106,47 @@ std::shared_ptr<const Model> Model::create(const HyperParams& hp, const Weights&
     impl->null_embedding = copy_of(weights.at(detail::null_embedding_name()));
     Packer pk{weights, options};
     int img_w = hp.image_width, img_h = hp.image_height;
+    Impl& m = *impl;
+    const std::map<std::string, DenseLayer*> single = {{"lang.proj", &m.lang_proj},    {"rssm.dynin0", &m.dynin[0]},
+                                                       {"rssm.dynin1", &m.dynin[1]},   {"rssm.dynin2", &m.dynin[2]},
+                                                       {"rssm.dynin3", &m.dynin[3]},   {"rssm.post.0", &m.post0},
+                                                       {"rssm.post.out", &m.post_out}, {"actor.out", &m.actor_out},
+                                                       {"stop.out", &m.stop_out},      {"value.out", &m.value_out}};
+    const std::map<std::string, BlockLayer*> blocks = {{"rssm.dynhid", &m.dynhid}, {"rssm.dyngru", &m.dyngru}};
+    const std::pair<const char*, std::vector<DenseLayer>*> stacks[] = {
+        {"enc.mlp.", &m.enc}, {"actor.", &m.actor}, {"stop.", &m.stop}, {"value.", &m.value}};
     for (const auto& l : detail::model_layers(hp)) {
         const std::string& n = l.name;
-        if (n == "lang.proj")
-            impl->lang_proj = pk.dense(l);
-        else if (n.rfind("enc.mlp.", 0) == 0)
-            impl->enc.push_back(pk.dense(l));
-        else if (n.rfind("enc.cnn.", 0) == 0) {
-            impl->cnn.push_back(pk.conv(l, img_w, img_h));
-            const ConvLayer& c = impl->cnn.back();
+        if (l.kind == detail::LayerKind::conv) {
+            m.cnn.push_back(pk.conv(l, img_w, img_h));
+            const ConvLayer& c = m.cnn.back();
             const std::size_t pixels = static_cast<std::size_t>(c.out_width()) * c.out_height();
-            impl->max_conv_words = std::max(impl->max_conv_words, pixels * c.matrix.ksteps());
-            impl->max_conv_cols = std::max(impl->max_conv_cols, pixels * c.matrix.cols());
-            impl->max_conv_scales = std::max(impl->max_conv_scales, pixels * c.matrix.scale_stride());
-            impl->max_fmap = std::max(
-                {impl->max_fmap, pixels * c.out_channels, static_cast<std::size_t>(img_w) * img_h * c.in_channels});
+            m.max_conv_words = std::max(m.max_conv_words, pixels * c.matrix.ksteps());
+            m.max_conv_cols = std::max(m.max_conv_cols, pixels * c.matrix.cols());
+            m.max_conv_scales = std::max(m.max_conv_scales, pixels * c.matrix.scale_stride());
+            m.max_fmap = std::max(
+                {m.max_fmap, pixels * c.out_channels, static_cast<std::size_t>(img_w) * img_h * c.in_channels});
             img_w /= 2;
             img_h /= 2;
-        } else if (n == "rssm.dynin0")
-            impl->dynin[0] = pk.dense(l);
-        else if (n == "rssm.dynin1")
-            impl->dynin[1] = pk.dense(l);
-        else if (n == "rssm.dynin2")
-            impl->dynin[2] = pk.dense(l);
-        else if (n == "rssm.dynin3")
-            impl->dynin[3] = pk.dense(l);
-        else if (n == "rssm.dynhid")
-            impl->dynhid = pk.block(l);
-        else if (n == "rssm.dyngru")
-            impl->dyngru = pk.block(l);
-        else if (n == "rssm.post.0")
-            impl->post0 = pk.dense(l);
-        else if (n == "rssm.post.out")
-            impl->post_out = pk.dense(l);
-        else if (n == "actor.out")
-            impl->actor_out = pk.dense(l);
-        else if (n == "stop.out")
-            impl->stop_out = pk.dense(l);
-        else if (n == "value.out")
-            impl->value_out = pk.dense(l);
-        else if (n.rfind("actor.", 0) == 0)
-            impl->actor.push_back(pk.dense(l));
-        else if (n.rfind("stop.", 0) == 0)
-            impl->stop.push_back(pk.dense(l));
-        else if (n.rfind("value.", 0) == 0)
-            impl->value.push_back(pk.dense(l));
-        else
-            throw Error("controller: layer '" + n + "' has no place in the model");
+            continue;
+        }
+        if (l.kind == detail::LayerKind::block) {
+            *blocks.at(n) = pk.block(l);
+            continue;
+        }
+        if (const auto it = single.find(n); it != single.end()) {
+            *it->second = pk.dense(l);
+            continue;
+        }
+        bool placed = false;
+        for (const auto& [prefix, stack] : stacks) {
+            if (n.rfind(prefix, 0) == 0) {
+                stack->push_back(pk.dense(l));
+                placed = true;
+                break;
+            }
+        }
+        if (!placed) throw Error("controller: layer '" + n + "' has no place in the model");
     }
     impl->max_ksteps = pk.max_ksteps;
     impl->max_scale_stride = pk.max_scale_stride;
@@ -187,35 +170,52 @@ const HyperParams& Model::hparams() const noexcept { return impl_->hp; }
 Precision Model::precision() const noexcept { return impl_->options.precision; }
 const char* Model::kernel_name() const noexcept { return impl_->kernel_name.c_str(); }
 
-std::size_t Model::step_weight_bytes(bool with_value) const noexcept {
-    const Impl& m = *impl_;
-    std::size_t b = m.lang_proj.bytes() + m.dynhid.bytes() + m.dyngru.bytes() + m.post0.bytes() + m.post_out.bytes() +
-                    m.actor_out.bytes() + m.stop_out.bytes();
-    for (const auto& l : m.dynin) b += l.bytes();
-    for (const auto& l : m.enc) b += l.bytes();
-    for (const auto& l : m.cnn) b += l.matrix.bytes() + l.norm_scale.size() * sizeof(float);
-    for (const auto& l : m.actor) b += l.bytes();
-    for (const auto& l : m.stop) b += l.bytes();
+namespace {
+
+// Calls f(matrix, norm_scale_floats, uses) for every matrix a step reads (`uses`: how many products per
+// agent: output pixels for a convolution, 1 otherwise).
+template <class F>
+void for_each_step_matrix(const Model::Impl& m, bool with_value, F f) {
+    auto dense = [&f](const DenseLayer& l) { f(l.matrix, l.norm_scale.size(), 1u); };
+    auto stack = [&dense](const std::vector<DenseLayer>& v) {
+        for (const auto& l : v) dense(l);
+    };
+    auto block = [&f](const BlockLayer& l) {
+        for (const auto& b : l.blocks) f(b, std::size_t{0}, 1u);
+        f(PackedMatrix{}, l.norm_scale.size(), 1u);
+    };
+    dense(m.lang_proj);
+    stack(m.enc);
+    for (const auto& c : m.cnn) f(c.matrix, c.norm_scale.size(), static_cast<unsigned>(c.out_width() * c.out_height()));
+    for (const auto& l : m.dynin) dense(l);
+    block(m.dynhid);
+    block(m.dyngru);
+    dense(m.post0);
+    dense(m.post_out);
+    stack(m.actor);
+    dense(m.actor_out);
+    stack(m.stop);
+    dense(m.stop_out);
     if (with_value) {
-        for (const auto& l : m.value) b += l.bytes();
-        b += m.value_out.bytes();
+        stack(m.value);
+        dense(m.value_out);
     }
-    return b;
+}
+
+}  // namespace
+
+std::size_t Model::step_weight_bytes(bool with_value) const noexcept {
+    std::size_t bytes = 0;
+    for_each_step_matrix(*impl_, with_value, [&bytes](const PackedMatrix& mat, std::size_t norm, unsigned) {
+        bytes += mat.bytes() + norm * sizeof(float);
+    });
+    return bytes;
 }
 
 std::uint64_t Model::step_flops(bool with_value) const noexcept {
-    const Impl& m = *impl_;
-    std::uint64_t macs = m.lang_proj.matrix.macs() + m.dynhid.macs() + m.dyngru.macs() + m.post0.matrix.macs() +
-                         m.post_out.matrix.macs() + m.actor_out.matrix.macs() + m.stop_out.matrix.macs();
-    for (const auto& l : m.dynin) macs += l.matrix.macs();
-    for (const auto& l : m.enc) macs += l.matrix.macs();
-    for (const auto& l : m.cnn) macs += l.matrix.macs() * static_cast<std::uint64_t>(l.out_width() * l.out_height());
-    for (const auto& l : m.actor) macs += l.matrix.macs();
-    for (const auto& l : m.stop) macs += l.matrix.macs();
-    if (with_value) {
-        for (const auto& l : m.value) macs += l.matrix.macs();
-        macs += m.value_out.matrix.macs();
-    }
+    std::uint64_t macs = 0;
+    for_each_step_matrix(*impl_, with_value,
+                         [&macs](const PackedMatrix& mat, std::size_t, unsigned uses) { macs += mat.macs() * uses; });
     return 2 * macs;
 }
 

@@ -21,7 +21,6 @@ struct DenseLayer {
     PackedMatrix matrix;
     AlignedVector<float> norm_scale;  ///< empty: no norm and no activation
     bool norm() const noexcept { return !norm_scale.empty(); }
-    std::size_t bytes() const noexcept { return matrix.bytes() + norm_scale.size() * sizeof(float); }
 };
 
 /// A block-diagonal layer: block g maps its own input slice to its own output slice; RMSNorm (when present)
@@ -31,8 +30,6 @@ struct BlockLayer {
     AlignedVector<float> norm_scale;
     int in_per_block = 0;
     int out_per_block = 0;
-    std::size_t bytes() const noexcept;
-    std::uint64_t macs() const noexcept;
 };
 
 /// A 4x4 stride-2 convolution with padding 1, as a matrix [out, in*16] over im2col columns (ci, ky, kx).
