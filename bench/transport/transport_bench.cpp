@@ -152,16 +152,19 @@ nlohmann::json run_transport_bench(const TransportBenchOptions& options, std::os
 
 std::string format_transport_bench(const nlohmann::json& result) {
     std::ostringstream out;
+    const auto num = [](const nlohmann::json& v, const char* format) {
+        if (v.is_null()) return std::string("-");
+        char buf[32];
+        std::snprintf(buf, sizeof buf, format, v.get<double>());
+        return std::string(buf);
+    };
     char line[256];
     for (const auto& row : result.at("rows")) {
-        const auto num = [&](const char* key) {
-            return row.at(key).is_null() ? std::string("-") : std::to_string(row.at(key).get<double>());
-        };
-        std::snprintf(line, sizeof line, "%-24s %8zu B  i2a %9.1f / %9.1f us  raw %9s / %9s us  ratio %s\n",
+        std::snprintf(line, sizeof line, "%-24s %7zu B   i2a %8s / %8s us   raw %8s / %8s us   ratio %s\n",
                       pair_name(row.at("writer_vendor"), row.at("reader_vendor")).c_str(),
-                      row.at("size_bytes").get<std::size_t>(), row.at("i2a_median_us").get<double>(),
-                      row.at("i2a_p99_us").get<double>(), num("raw_median_us").substr(0, 9).c_str(),
-                      num("raw_p99_us").substr(0, 9).c_str(), num("ratio").substr(0, 5).c_str());
+                      row.at("size_bytes").get<std::size_t>(), num(row.at("i2a_median_us"), "%.1f").c_str(),
+                      num(row.at("i2a_p99_us"), "%.1f").c_str(), num(row.at("raw_median_us"), "%.1f").c_str(),
+                      num(row.at("raw_p99_us"), "%.1f").c_str(), num(row.at("ratio"), "%.3f").c_str());
         out << line;
     }
     return out.str();
