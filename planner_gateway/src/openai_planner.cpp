@@ -229,7 +229,9 @@ struct OpenAiPlanner::Impl {
         Outcome out;
         HttpRequest req;
         req.url = url;
-        req.headers = {"Content-Type: application/json", "Accept: application/json"};
+        // "Expect:" turns off libcurl's Expect: 100-continue, which costs a round trip (or a wait)
+        // on every request body over 1 KiB.
+        req.headers = {"Content-Type: application/json", "Accept: application/json", "Expect:"};
         if (!api_key.empty()) req.headers.push_back("Authorization: Bearer " + api_key);
         for (const auto& [name, value] : config.openai.headers) req.headers.push_back(name + ": " + value);
         req.timeout = config.openai.timeout;

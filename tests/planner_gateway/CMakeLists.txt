@@ -36,3 +36,8 @@ foreach(vendor ${pg_backends})
     PROPERTIES LABELS integration ENVIRONMENT "I2A_TEST_VENDOR=${vendor}" TIMEOUT 120
     DISCOVERY_TIMEOUT 60)
 endforeach()
+
+# A command-line front end for end-to-end checks (doctor, planner, per-call overhead); not a test.
+add_executable(planner_gateway_probe probe.cpp)
+target_link_libraries(planner_gateway_probe PRIVATE i2a::planner_gateway i2a_pg_chat_server CLI11::CLI11)
+i2a_target_warnings(planner_gateway_probe)

@@ -46,6 +46,8 @@ ChatServer::ChatServer() : server_(std::make_unique<httplib::Server>()) {
         }
         res.set_content(body, "application/json");
     });
+    // Real inference servers answer with TCP_NODELAY; without it, Nagle and delayed ACKs add ~40 ms.
+    server_->set_tcp_nodelay(true);
     port_ = server_->bind_to_any_port("127.0.0.1");
     if (port_ <= 0) throw std::runtime_error("test chat server: cannot bind a loopback port");
     thread_ = std::thread([this] { server_->listen_after_bind(); });
