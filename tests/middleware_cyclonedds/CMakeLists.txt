@@ -1,6 +1,6 @@
 # Tests of the Cyclone DDS backend itself: what the vendor-neutral suites in tests/middleware
 # cannot see (configuration rendering and layering, domains shared within a process, invalid
-# samples, buffer reuse, a unicast-only loopback namespace). Their samples and helpers are shared.
+# samples, buffer reuse, a unicast-only loopback namespace). Their sample builders and waits are shared.
 if(NOT I2A_HAVE_CYCLONEDDS)
   return()
 endif()
