@@ -23,9 +23,8 @@ using Clock = std::chrono::steady_clock;
 
 struct Frame {
     std::uint64_t step = 0;
-    std::shared_ptr<const msg::Observation> observation;
-    std::string full_url;  // at the configured detail, full size
-    std::string low_url;   // scaled down; made when the frame first becomes an older frame
+    std::string full_url;  // full size, sent while the frame is the newest
+    std::string low_url;   // scaled to low_detail_max_side, sent once it is an older frame
 };
 
 struct Outcome {
@@ -98,19 +97,33 @@ struct OpenAiPlanner::Impl {
         return text;
     }
 
-    // ---- state updates (mutex held) ----
-    void take_frame(const PlannerContext& c) {
-        const int k = config.openai.frames;
-        if (!c.observation || k <= 0) return;
-        if (!frames.empty() && frames.back().step >= c.observation->step) return;
+    // ---- frames: encoded without the mutex, so a concurrent emit never waits for OpenCV ----
+    std::optional<Frame> encode_frame(const PlannerContext& c, bool& bad) const {
+        bad = false;
+        if (!c.observation || config.openai.frames <= 0) return std::nullopt;
         std::string error;
-        const auto jpeg = observation_jpeg(*c.observation, config.openai.jpeg_quality, 0, error);
-        if (!jpeg) {
-            if (c.observation->image_encoding != msg::ImageEncoding::None) ++metrics.bad_frames;
-            return;
+        const auto full = observation_jpeg(*c.observation, config.openai.jpeg_quality, 0, error);
+        if (!full) {
+            bad = c.observation->image_encoding != msg::ImageEncoding::None;
+            return std::nullopt;
         }
-        frames.push_back(Frame{c.observation->step, c.observation, jpeg_data_url(*jpeg), {}});
-        while (frames.size() > static_cast<std::size_t>(k)) frames.pop_front();
+        Frame f{c.observation->step, jpeg_data_url(*full), {}};
+        if (config.openai.frames > 1) {
+            const auto low = observation_jpeg(*c.observation, config.openai.jpeg_quality,
+                                              config.openai.low_detail_max_side, error);
+            f.low_url = low ? jpeg_data_url(*low) : f.full_url;
+        } else {
+            f.low_url = f.full_url;
+        }
+        return f;
+    }
+
+    // ---- state updates (mutex held) ----
+    void add_frame(std::optional<Frame> f, bool bad) {
+        if (bad) ++metrics.bad_frames;
+        if (!f || (!frames.empty() && frames.back().step >= f->step)) return;
+        frames.push_back(std::move(*f));
+        while (frames.size() > static_cast<std::size_t>(config.openai.frames)) frames.pop_front();
     }
 
     void take_inbox(const PlannerContext& c) {
@@ -139,24 +152,17 @@ struct OpenAiPlanner::Impl {
         if (r.confidence) confidence = *r.confidence;
     }
 
-    std::vector<ImagePart> images(bool newest_only) {
+    std::vector<ImagePart> images(bool newest_only) const {
         std::vector<ImagePart> out;
         if (frames.empty()) return out;
         const std::size_t first = newest_only ? frames.size() - 1 : 0;
         for (std::size_t i = first; i < frames.size(); ++i) {
-            Frame& f = frames[i];
             const bool newest = i + 1 == frames.size();
             if (newest && !newest_only) {
-                out.push_back({f.full_url, config.openai.detail});
-                continue;
+                out.push_back({frames[i].full_url, config.openai.detail});
+            } else {
+                out.push_back({frames[i].low_url, "low"});
             }
-            if (f.low_url.empty()) {
-                std::string error;
-                const auto jpeg = observation_jpeg(*f.observation, config.openai.jpeg_quality,
-                                                   config.openai.low_detail_max_side, error);
-                f.low_url = jpeg ? jpeg_data_url(*jpeg) : f.full_url;
-            }
-            out.push_back({f.low_url, "low"});
         }
         return out;
     }
@@ -386,10 +392,12 @@ AdvanceResult OpenAiPlanner::advance(const PlannerContext& context) {
     const auto start = Clock::now();
     RequestInput input;
     std::uint64_t generation = 0;
+    bool bad_frame = false;
+    std::optional<Frame> frame = m.encode_frame(context, bad_frame);
     {
         std::lock_guard<std::mutex> lock(m.mutex);
         ++m.metrics.advance_calls;
-        m.take_frame(context);
+        m.add_frame(std::move(frame), bad_frame);
         m.take_inbox(context);
         input = m.request(context, false);
         generation = m.emit_generation;
@@ -423,7 +431,6 @@ EmitResult OpenAiPlanner::emit(const PlannerContext& context) {
     {
         std::lock_guard<std::mutex> lock(m.mutex);
         ++m.metrics.emit_calls;
-        m.take_frame(context);
         m.take_inbox(context);
         if (m.config.openai.emit == OpenAiConfig::EmitStrategy::Draft && !m.draft.empty()) {
             EmitResult result;
@@ -436,6 +443,13 @@ EmitResult OpenAiPlanner::emit(const PlannerContext& context) {
             m.record("emit", none, start, *result.instruction);
             return result;
         }
+    }
+    // No draft to answer from: a short request, with the current frame.
+    bool bad_frame = false;
+    std::optional<Frame> frame = m.encode_frame(context, bad_frame);
+    {
+        std::lock_guard<std::mutex> lock(m.mutex);
+        m.add_frame(std::move(frame), bad_frame);
         input = m.request(context, true);
     }
     Outcome o = m.call(m.emit_client, std::move(input), true);

@@ -41,3 +41,9 @@ endforeach()
 add_executable(planner_gateway_probe probe.cpp)
 target_link_libraries(planner_gateway_probe PRIVATE i2a::planner_gateway i2a_pg_chat_server CLI11::CLI11)
 i2a_target_warnings(planner_gateway_probe)
+
+# White-box: the private JPEG encoder, through the library's private header.
+i2a_add_test(test_planner_images LABEL unit
+  SOURCES test_images.cpp
+  LIBRARIES i2a::planner_gateway)
+target_include_directories(test_planner_images PRIVATE ${PROJECT_SOURCE_DIR}/planner_gateway/src)

@@ -165,6 +165,37 @@ TEST(OpenAiPlanner, EmitWithoutDraftSendsAShortRequestWithTheNewestFrameOnly) {
     EXPECT_NE(parts[1]["text"].get<std::string>().find("look around"), std::string::npos);
 }
 
+TEST(OpenAiPlanner, EmitRequestStrategyAlwaysAsksWithTheDraftInThePrompt) {
+    ChatServer server;
+    PlannerConfig cfg = config_for(server);
+    cfg.openai.emit = OpenAiConfig::EmitStrategy::Request;
+    OpenAiPlanner planner(cfg);
+    server.push(content(good_advance));
+    (void)planner.advance(testing::context("chef_0", 1));
+    server.push(content(R"({"emit": true, "instruction": "Walk to the left onion dispenser"})"));
+    const EmitResult e = planner.emit(testing::context("chef_0", 2));
+    ASSERT_TRUE(e.instruction);
+    EXPECT_EQ(*e.instruction, "Walk to the left onion dispenser");
+    ASSERT_EQ(server.request_count(), 2u);
+    const std::string user = body_of(server.requests()[1])["messages"][1]["content"][1]["text"];
+    EXPECT_NE(user.find("Your drafted instruction: Walk to the onion dispenser"), std::string::npos) << user;
+}
+
+TEST(OpenAiPlanner, ABadImageIsCountedAndTheTextStillGoesOut) {
+    ChatServer server;
+    OpenAiPlanner planner(config_for(server));
+    PlannerContext c = testing::context("chef_0", 1, "holding nothing");
+    auto broken = std::make_shared<msg::Observation>(*c.observation);
+    broken->image_data.resize(7);
+    c.observation = broken;
+    server.push(content(good_advance));
+    EXPECT_TRUE(planner.advance(c).updated);
+    EXPECT_EQ(planner.metrics().bad_frames, 1u);
+    const json parts = body_of(server.requests()[0])["messages"][1]["content"];
+    ASSERT_EQ(parts.size(), 1u);
+    EXPECT_EQ(parts[0]["type"], "text");
+}
+
 TEST(OpenAiPlanner, ProactiveRequestWhenTheModelSaysEmitOrIsUnsure) {
     ChatServer server;
     OpenAiPlanner planner(config_for(server));
