@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <ctime>
 #include <memory>
 #include <ostream>
 #include <random>
@@ -27,6 +28,13 @@ constexpr int kObsDim = 64;
 constexpr int kActions = 18;
 
 double now() { return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count(); }
+
+// CPU time of this thread: on a shared machine it leaves out the time the scheduler gave to others.
+double thread_cpu_now() {
+    timespec ts;
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+    return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
 
 double median(std::vector<double> v) {
     std::sort(v.begin(), v.end());
@@ -109,7 +117,8 @@ ctl::HyperParams bench_sizes(const std::string& preset) {
 }
 
 struct Timing {
-    double ms_per_step;
+    double ms_per_step;      // wall clock, median of the repeats
+    double cpu_ms_per_step;  // thread CPU time, median of the repeats
     std::vector<double> repeats_ms;
 };
 
@@ -127,12 +136,15 @@ Timing time_steps(ctl::Controller& c, const std::vector<ctl::Observation>& obs, 
     const double per = (now() - w0) / warm;
     const long n = std::max(3L, static_cast<long>(seconds / kRepeats / per));
     Timing t{};
+    std::vector<double> cpu;
     for (int r = 0; r < kRepeats; ++r) {
-        const double t0 = now();
+        const double t0 = now(), c0 = thread_cpu_now();
         for (long i = 0; i < n; ++i) step();
         t.repeats_ms.push_back((now() - t0) / static_cast<double>(n) * 1e3);
+        cpu.push_back((thread_cpu_now() - c0) / static_cast<double>(n) * 1e3);
     }
     t.ms_per_step = median(t.repeats_ms);
+    t.cpu_ms_per_step = median(cpu);
     return t;
 }
 
@@ -164,7 +176,8 @@ nlohmann::json run_controller_bench(const ControllerBenchOptions& options, std::
     result["bound_note"] =
         "bound_ms = max(weight_bytes / bandwidth, flops / peak); the bandwidth is a STREAM triad over a working set "
         "of weight_bytes, measured just before the row; the peak is that of the arithmetic the kernel uses "
-        "(fp32 FMA, bf16 dot product or int8 dot product).";
+        "(fp32 FMA, bf16 dot product or int8 dot product). ms_per_step is wall-clock time; cpu_ms_per_step the "
+        "thread's CPU time (they differ when the machine is shared).";
     result["rows"] = nlohmann::json::array();
     double largest_ws = 0.0;
 
@@ -213,6 +226,7 @@ nlohmann::json run_controller_bench(const ControllerBenchOptions& options, std::
                                       {"batch", batch},
                                       {"kernel", model->kernel_name()},
                                       {"ms_per_step", t.ms_per_step},
+                                      {"cpu_ms_per_step", t.cpu_ms_per_step},
                                       {"steps_per_s", batch * 1e3 / t.ms_per_step},
                                       {"weight_bytes", bytes},
                                       {"flops", flops},

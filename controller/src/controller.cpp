@@ -91,6 +91,14 @@ void detail::gru_eigen(const float* gates, const float* h, float* out, int n) {
         prev + (1.0f + (1.0f - update).exp()).inverse() * (((1.0f + (-reset).exp()).inverse() * cand).tanh() - prev);
 }
 
+void detail::softmax_mix_eigen(float* x, int groups, int classes, float unimix) {
+    for (int g = 0; g < groups; ++g) {
+        Eigen::Map<Eigen::ArrayXf> v(x + static_cast<std::size_t>(g) * classes, classes);
+        v = (v - v.maxCoeff()).exp();
+        v = v * ((1.0f - unimix) / v.sum()) + unimix / static_cast<float>(classes);
+    }
+}
+
 struct Controller::Workspace {
     std::size_t n = 0;
     // Latent state per agent.
@@ -362,14 +370,13 @@ class Pass {
         }
         dense(m_.post0, w_.post_in.data(), pin, w_.post_h.data(), H);
         dense(m_.post_out, w_.post_h.data(), H, w_.logits.data(), SC);
-        const float mix = hp_.unimix / static_cast<float>(C);
         for (int b = 0; b < n_; ++b) {
             float* z = w_.feat.data() + b * F + D;
+            float* probs = w_.logits.data() + b * SC;
+            m_.softmax_mix(probs, S, C, hp_.unimix);
             std::fill_n(z, SC, 0.0f);
             for (int s = 0; s < S; ++s) {
-                float* p = w_.logits.data() + b * SC + s * C;
-                softmax(p, C, 1.0f);
-                for (int c = 0; c < C; ++c) p[c] = (1.0f - hp_.unimix) * p[c] + mix;
+                const float* p = probs + s * C;
                 int k = 0;
                 if (o_.latent_mode)
                     k = argmax(p, C);

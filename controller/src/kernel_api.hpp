@@ -54,6 +54,9 @@ using NormSiluFn = void (*)(float* y, int n, const float* scale, float eps);
 /// h).
 using GruFn = void (*)(const float* gates, const float* h, float* out, int n);
 
+/// In place, for each of `groups` groups of `classes` logits: p = (1 - unimix) softmax(x) + unimix / classes.
+using SoftmaxMixFn = void (*)(float* x, int groups, int classes, float unimix);
+
 void matmul_f32_portable(const MatView&, const std::uint32_t*, std::size_t, const float*, int, float*, std::size_t);
 void matmul_bf16_portable(const MatView&, const std::uint32_t*, std::size_t, const float*, int, float*, std::size_t);
 void matmul_int8_portable(const MatView&, const std::uint32_t*, std::size_t, const float*, int, float*, std::size_t);
@@ -65,6 +68,7 @@ void prepare_int8_portable(const float*, std::size_t, int, int, std::uint32_t*, 
 void matmul_f32_avx512(const MatView&, const std::uint32_t*, std::size_t, const float*, int, float*, std::size_t);
 void norm_silu_avx512(float* y, int n, const float* scale, float eps);
 void gru_avx512(const float* gates, const float* h, float* out, int n);
+void softmax_mix_avx512(float* x, int groups, int classes, float unimix);
 #endif
 #if defined(I2A_HAVE_AVX512_BF16)
 void matmul_bf16_avx512(const MatView&, const std::uint32_t*, std::size_t, const float*, int, float*, std::size_t);

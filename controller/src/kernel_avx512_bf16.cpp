@@ -10,7 +10,9 @@ struct OpBf16 {
     static __m512 fold(__m512 total, __m512 acc, const MatView&, int, int, int, const float*, int) {
         return _mm512_add_ps(total, acc);
     }
+    static __m512 add(__m512 a, __m512 b) { return _mm512_add_ps(a, b); }
     static __m512 zero() { return _mm512_setzero_ps(); }
+    static constexpr bool kExact = false;
     static constexpr int kBlock = kAccumulateBlock;
     static int scales_per_item(int) { return 0; }
     // Inline asm keeps the accumulator in place: GCC 12 copies it around the intrinsic's destructive form.

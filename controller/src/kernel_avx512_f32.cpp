@@ -10,7 +10,9 @@ struct OpF32 {
     static __m512 fold(__m512 total, __m512 acc, const MatView&, int, int, int, const float*, int) {
         return _mm512_add_ps(total, acc);
     }
+    static __m512 add(__m512 a, __m512 b) { return _mm512_add_ps(a, b); }
     static __m512 zero() { return _mm512_setzero_ps(); }
+    static constexpr bool kExact = false;
     static constexpr int kBlock = kAccumulateBlock;
     static int scales_per_item(int) { return 0; }
     static __m512 dot(__m512 acc, __m512i w, __m512i x) {
@@ -72,6 +74,30 @@ void gru_avx512(const float* gates, const float* h, float* out, int n) {
         const __m512 update = sigmoid_ps(_mm512_sub_ps(_mm512_maskz_loadu_ps(m, gates + 2 * n + i), one));
         const __m512 hv = _mm512_maskz_loadu_ps(m, h + i);
         _mm512_mask_storeu_ps(out + i, m, _mm512_fmadd_ps(update, _mm512_sub_ps(cand, hv), hv));
+    }
+}
+
+void softmax_mix_avx512(float* x, int groups, int classes, float unimix) {
+    const __m512 mix = _mm512_set1_ps(unimix / static_cast<float>(classes));
+    for (int g = 0; g < groups; ++g) {
+        float* v = x + static_cast<std::size_t>(g) * classes;
+        __m512 vmax = _mm512_set1_ps(-3.0e38f);
+        for (int i = 0; i < classes; i += 16) {
+            vmax = _mm512_mask_max_ps(vmax, tail_mask(classes - i), vmax, _mm512_loadu_ps(v + i));
+        }
+        const __m512 m = _mm512_set1_ps(_mm512_reduce_max_ps(vmax));
+        __m512 sum = _mm512_setzero_ps();
+        for (int i = 0; i < classes; i += 16) {
+            const __mmask16 k = tail_mask(classes - i);
+            const __m512 e = exp_ps(_mm512_sub_ps(_mm512_maskz_loadu_ps(k, v + i), m));
+            sum = _mm512_add_ps(sum, _mm512_maskz_mov_ps(k, e));
+            _mm512_mask_storeu_ps(v + i, k, e);
+        }
+        const __m512 scale = _mm512_set1_ps((1.0f - unimix) / _mm512_reduce_add_ps(sum));
+        for (int i = 0; i < classes; i += 16) {
+            const __mmask16 k = tail_mask(classes - i);
+            _mm512_mask_storeu_ps(v + i, k, _mm512_fmadd_ps(_mm512_maskz_loadu_ps(k, v + i), scale, mix));
+        }
     }
 }
 

@@ -17,7 +17,9 @@ struct OpInt8 {
         const __m512i exact = _mm512_sub_epi32(acc, _mm512_load_si512(reinterpret_cast<const void*>(rs)));
         return _mm512_fmadd_ps(_mm512_cvtepi32_ps(exact), _mm512_set1_ps(xscale[b * nblocks + block]), total);
     }
+    static __m512i add(__m512i a, __m512i b) { return _mm512_add_epi32(a, b); }
     static __m512i zero() { return _mm512_setzero_si512(); }
+    static constexpr bool kExact = true;  // integer sums: any order gives the same result
     static constexpr int kBlock = kInt8Block;
     static int scales_per_item(int ksteps) { return int8_blocks(ksteps); }
     // Inline asm keeps the accumulator in place: GCC 12 copies it around the intrinsic's destructive form.

@@ -21,14 +21,18 @@ namespace {
 template <class Op, int P, int B>
 inline void micro(const MatView& w, int panel0, const std::uint32_t* x, std::size_t xs, const float* xscale, float* y,
                   std::size_t ys) {
+    // Small register blocks (few panels, one item) also split k over U interleaved accumulator sets, so that
+    // at least 8 independent chains cover the dot-product latency. Only where the sum is exact (int8):
+    // floating-point results must not depend on how many agents share the pass.
+    constexpr int U = !Op::kExact || P * B >= 8 ? 1 : 8 / (P * B);
     // Block totals live in memory (touched once per block) so that all 32 vector registers can hold the
-    // P x B accumulators, the broadcasts and the weight vectors of the hot loop.
+    // P x B x U accumulators, the broadcasts and the weight vectors of the hot loop.
     alignas(64) float total[P][B][16];
 #pragma GCC unroll 8
     for (int p = 0; p < P; ++p)
 #pragma GCC unroll 8
         for (int b = 0; b < B; ++b) _mm512_store_ps(total[p][b], _mm512_setzero_ps());
-    typename Op::Acc acc[P][B];
+    typename Op::Acc acc[P][B][U];
     const std::size_t pstride = static_cast<std::size_t>(w.ksteps) * 64;
     const std::uint8_t* base = w.data + static_cast<std::size_t>(panel0) * pstride;
     const int nblocks = (w.ksteps + Op::kBlock - 1) / Op::kBlock;
@@ -38,8 +42,10 @@ inline void micro(const MatView& w, int panel0, const std::uint32_t* x, std::siz
 #pragma GCC unroll 8
         for (int p = 0; p < P; ++p)
 #pragma GCC unroll 8
-            for (int b = 0; b < B; ++b) acc[p][b] = Op::zero();
-        for (int k = k0; k < k1; ++k) {
+            for (int b = 0; b < B; ++b)
+#pragma GCC unroll 8
+                for (int u = 0; u < U; ++u) acc[p][b][u] = Op::zero();
+        auto step = [&](int k, int u) {
             __m512i xv[B];
 #pragma GCC unroll 8
             for (int b = 0; b < B; ++b) xv[b] = _mm512_set1_epi32(static_cast<int>(x[b * xs + k]));
@@ -47,15 +53,23 @@ inline void micro(const MatView& w, int panel0, const std::uint32_t* x, std::siz
             for (int p = 0; p < P; ++p) {
                 const __m512i wv = _mm512_load_si512(reinterpret_cast<const void*>(base + p * pstride + k * 64));
 #pragma GCC unroll 8
-                for (int b = 0; b < B; ++b) acc[p][b] = Op::dot(acc[p][b], wv, xv[b]);
+                for (int b = 0; b < B; ++b) acc[p][b][u] = Op::dot(acc[p][b][u], wv, xv[b]);
             }
+        };
+        int k = k0;
+        for (; k + U <= k1; k += U) {
+#pragma GCC unroll 8
+            for (int u = 0; u < U; ++u) step(k + u, u);
         }
+        for (; k < k1; ++k) step(k, 0);
 #pragma GCC unroll 8
         for (int p = 0; p < P; ++p)
 #pragma GCC unroll 8
             for (int b = 0; b < B; ++b) {
-                _mm512_store_ps(total[p][b],
-                                Op::fold(_mm512_load_ps(total[p][b]), acc[p][b], w, panel0 + p, j, nblocks, xscale, b));
+#pragma GCC unroll 8
+                for (int u = 1; u < U; ++u) acc[p][b][0] = Op::add(acc[p][b][0], acc[p][b][u]);
+                _mm512_store_ps(total[p][b], Op::fold(_mm512_load_ps(total[p][b]), acc[p][b][0], w, panel0 + p, j,
+                                                      nblocks, xscale, b));
             }
         __asm__ volatile("" : : "r"(&total[0][0][0]) : "memory");
     }

@@ -15,6 +15,7 @@ constexpr float kNormEps = 1e-4f;
 /// The Eigen element-wise ops of the step (controller.cpp), used without AVX-512.
 void norm_silu_eigen(float* y, int n, const float* scale, float eps);
 void gru_eigen(const float* gates, const float* h, float* out, int n);
+void softmax_mix_eigen(float* x, int groups, int classes, float unimix);
 
 /// A dense layer y = W x + b, optionally followed by RMSNorm (learned scale) and SiLU.
 struct DenseLayer {
@@ -54,6 +55,7 @@ struct Model::Impl {
     std::string kernel_name;
     detail::NormSiluFn norm_silu = nullptr;  ///< element-wise ops: AVX-512 when the matrices use it, else Eigen
     detail::GruFn gru = nullptr;
+    detail::SoftmaxMixFn softmax_mix = nullptr;
     detail::AlignedVector<float> null_embedding;
     detail::DenseLayer lang_proj;
     std::vector<detail::DenseLayer> enc;
