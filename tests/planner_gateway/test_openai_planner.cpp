@@ -181,6 +181,36 @@ TEST(OpenAiPlanner, EmitRequestStrategyAlwaysAsksWithTheDraftInThePrompt) {
     EXPECT_NE(user.find("Your drafted instruction: Walk to the onion dispenser"), std::string::npos) << user;
 }
 
+TEST(OpenAiPlanner, MultiAgentPromptCarriesPeersInboxAndOutboxAndRepliesMayTalk) {
+    ChatServer server;
+    OpenAiPlanner planner(config_for(server));
+    PlannerContext c = testing::context("chef_0", 7);
+    c.multi_agent = true;
+    c.peers = {"chef_1"};
+    c.may_broadcast = true;
+    msg::ChatMessage m;
+    m.sender = "chef_1";
+    m.recipient = "chef_0";
+    m.round = 6;
+    m.sequence_number = 1;
+    m.text = "I will cut the onions";
+    c.inbox = {m, m};  // the same message twice (advance and emit both hand it over) is kept once
+    server.push(content(R"({"instruction": "Fetch a plate", "plan": "plates", "message": {"to": "chef_1", "text": "ok, plates are mine"}})"));
+    const AdvanceResult r = planner.advance(c);
+    ASSERT_TRUE(r.message);
+    EXPECT_EQ(r.message->to, "chef_1");
+    EXPECT_EQ(r.message->text, "ok, plates are mine");
+    c.step = 8;
+    c.inbox.clear();
+    server.push(content(good_advance));
+    (void)planner.advance(c);
+    const std::string system = body_of(server.requests()[1])["messages"][0]["content"];
+    EXPECT_NE(system.find("Teammates: chef_1 (or @all for everyone)"), std::string::npos) << system;
+    EXPECT_NE(system.find("[round 6] chef_1 -> you: I will cut the onions"), std::string::npos) << system;
+    EXPECT_EQ(system.find("I will cut the onions"), system.rfind("I will cut the onions"));
+    EXPECT_NE(system.find("[round 7] you -> chef_1: ok, plates are mine"), std::string::npos) << system;
+}
+
 TEST(OpenAiPlanner, ABadImageIsCountedAndTheTextStillGoesOut) {
     ChatServer server;
     OpenAiPlanner planner(config_for(server));
