@@ -169,9 +169,11 @@ struct PlannerEngine::Impl {
         else if (text.empty()) problem = "empty text";
         else if (text.size() > options.limits.max_message_chars) problem = "longer than max_message_chars";
         if (!problem.empty()) {
-            std::lock_guard<std::mutex> lock(mutex);
-            ++metrics.chat_rejected;
-            log("chat message dropped: " + problem);
+            {
+                std::lock_guard<std::mutex> lock(mutex);
+                ++metrics.chat_rejected;
+            }
+            log("chat message dropped: " + problem);  // outside the lock: the sink may read metrics
             return;
         }
         msg::ChatMessage m;
@@ -293,8 +295,10 @@ struct PlannerEngine::Impl {
 
     void issue(const PlannerContext& c, EmitReason reason, std::uint64_t stop_step, const std::string& text) {
         if (text.empty() || text.size() > options.limits.max_instruction_chars) {
-            std::lock_guard<std::mutex> lock(mutex);
-            ++metrics.instructions_rejected;
+            {
+                std::lock_guard<std::mutex> lock(mutex);
+                ++metrics.instructions_rejected;
+            }
             log(std::string("instruction rejected: ") + (text.empty() ? "empty" : "longer than max_instruction_chars"));
             return;
         }
