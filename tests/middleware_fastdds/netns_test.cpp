@@ -32,6 +32,8 @@ struct Scenario {
     const char* network;  // the YAML network section, indented under transport:
 };
 
+void PrintTo(const Scenario& s, std::ostream* os) { *os << s.name; }
+
 class FastDdsLoopbackOnly : public ::testing::TestWithParam<Scenario> {
 protected:
     void SetUp() override {
