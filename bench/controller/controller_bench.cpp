@@ -55,8 +55,27 @@ bool has_avx512(const char* extra) {
 #endif
 }
 
-// Triad bandwidth in GB/s over three arrays totalling `bytes` (at least 48 KiB), median of kRepeats.
-double triad_gbps(std::size_t bytes) {
+// A measurement in wall-clock and thread-CPU terms (medians of kRepeats).
+struct Rate {
+    double wall = 0.0;
+    double cpu = 0.0;
+};
+
+// Calls run() kRepeats times; `amount` per call (bytes or operations) over the time taken, in units of 1e9/s.
+template <class Run>
+Rate measure_rate(double amount, Run run) {
+    std::vector<double> wall, cpu;
+    for (int r = 0; r < kRepeats; ++r) {
+        const double t0 = now(), c0 = thread_cpu_now();
+        run();
+        wall.push_back(amount / (now() - t0) / 1e9);
+        cpu.push_back(amount / std::max(1e-9, thread_cpu_now() - c0) / 1e9);
+    }
+    return {median(wall), median(cpu)};
+}
+
+// Triad bandwidth in GB/s over three arrays totalling `bytes` (at least 48 KiB).
+Rate triad_gbps(std::size_t bytes) {
     detail::TriadFn fn = detail::triad_portable;
 #if defined(I2A_BENCH_AVX512)
     if (has_avx512(nullptr)) fn = detail::triad_avx512;
@@ -72,25 +91,20 @@ double triad_gbps(std::size_t bytes) {
     std::fill_n(c.get(), n, 2.0f);
     // Enough passes for ~20 ms per repeat.
     fn(a.get(), b.get(), c.get(), n, 1);
-    const double one = std::max(1e-7, fn(a.get(), b.get(), c.get(), n, 1));
-    const int reps = std::max(1, static_cast<int>(0.02 / one));
-    std::vector<double> gbps;
-    for (int r = 0; r < kRepeats; ++r) {
-        const double t = fn(a.get(), b.get(), c.get(), n, reps);
-        gbps.push_back(12.0 * static_cast<double>(n) * reps / t / 1e9);
-    }
-    return median(gbps);
+    const double t0 = now();
+    fn(a.get(), b.get(), c.get(), n, 1);
+    const int reps = std::max(1, static_cast<int>(0.02 / std::max(1e-7, now() - t0)));
+    return measure_rate(12.0 * static_cast<double>(n) * reps, [&] { fn(a.get(), b.get(), c.get(), n, reps); });
 }
 
-double peak_gops(detail::PeakFn fn) {
-    fn(100000);
-    std::vector<double> v;
-    for (int r = 0; r < kRepeats; ++r) v.push_back(fn(2000000) / 1e9);
-    return median(v);
+Rate peak_gops(detail::PeakFn fn) {
+    constexpr long kIters = 2000000;
+    const double ops = fn(100000) / 100000 * kIters;
+    return measure_rate(ops, [&] { (void)fn(kIters); });
 }
 
 struct Peaks {
-    double fp32 = 0.0, bf16 = 0.0, int8 = 0.0;
+    Rate fp32, bf16, int8;
     std::string fp32_kind = "portable", bf16_kind = "fp32-fma", int8_kind = "fp32-fma";
 };
 
@@ -99,12 +113,11 @@ Peaks measure_peaks() {
     p.fp32 = peak_gops(detail::fma_peak_portable);
 #if defined(I2A_BENCH_AVX512)
     if (has_avx512(nullptr)) p.fp32 = peak_gops(detail::fma_peak_avx512), p.fp32_kind = "avx512-fma";
-    p.bf16 = p.fp32;
-    p.int8 = p.fp32;
+#endif
+    p.bf16 = p.int8 = p.fp32;
+#if defined(I2A_BENCH_AVX512)
     if (has_avx512("bf16")) p.bf16 = peak_gops(detail::bf16_peak_avx512), p.bf16_kind = "avx512-bf16-dot";
     if (has_avx512("vnni")) p.int8 = peak_gops(detail::vnni_peak_avx512), p.int8_kind = "avx512-vnni-dot";
-#else
-    p.bf16 = p.int8 = p.fp32;
 #endif
     return p;
 }
@@ -165,10 +178,11 @@ nlohmann::json run_controller_bench(const ControllerBenchOptions& options, std::
 
     const Peaks peaks = measure_peaks();
     nlohmann::json result;
-    result["peak_gflops"] = peaks.fp32;
+    result["peak_gflops"] = peaks.fp32.wall;
+    result["peak_gflops_cpu"] = peaks.fp32.cpu;
     result["peak_kind"] = peaks.fp32_kind;
-    result["peak_gflops_bf16_dot"] = peaks.bf16;
-    result["peak_gops_int8_dot"] = peaks.int8;
+    result["peak_gflops_bf16_dot"] = peaks.bf16.wall;
+    result["peak_gops_int8_dot"] = peaks.int8.wall;
     result["threads"] = 1;
     result["observation_dim"] = kObsDim;
     result["discrete_actions"] = kActions;
@@ -176,8 +190,8 @@ nlohmann::json run_controller_bench(const ControllerBenchOptions& options, std::
     result["bound_note"] =
         "bound_ms = max(weight_bytes / bandwidth, flops / peak); the bandwidth is a STREAM triad over a working set "
         "of weight_bytes, measured just before the row; the peak is that of the arithmetic the kernel uses "
-        "(fp32 FMA, bf16 dot product or int8 dot product). ms_per_step is wall-clock time; cpu_ms_per_step the "
-        "thread's CPU time (they differ when the machine is shared).";
+        "(fp32 FMA, bf16 dot product or int8 dot product). ms_per_step, bandwidth and peaks are wall-clock; the *_cpu "
+        "fields are the same measured in this thread's CPU time (they differ when the machine is shared).";
     result["rows"] = nlohmann::json::array();
     double largest_ws = 0.0;
 
@@ -190,15 +204,16 @@ nlohmann::json run_controller_bench(const ControllerBenchOptions& options, std::
             mo.precision = ctl::parse_precision(precision_name);
             const auto model = ctl::Model::create(hp, weights, mo);
             const std::size_t bytes = model->step_weight_bytes(false);
-            const double bw = triad_gbps(bytes);
+            const Rate bw = triad_gbps(bytes);
             if (static_cast<double>(bytes) >= largest_ws) {
                 largest_ws = static_cast<double>(bytes);
-                result["bandwidth_gbps"] = bw;
+                result["bandwidth_gbps"] = bw.wall;
+                result["bandwidth_gbps_cpu"] = bw.cpu;
                 result["bandwidth_working_set_bytes"] = bytes;
             }
-            const double peak = mo.precision == ctl::Precision::fp32   ? peaks.fp32
-                                : mo.precision == ctl::Precision::bf16 ? peaks.bf16
-                                                                       : peaks.int8;
+            const Rate peak = mo.precision == ctl::Precision::fp32   ? peaks.fp32
+                              : mo.precision == ctl::Precision::bf16 ? peaks.bf16
+                                                                     : peaks.int8;
             for (int batch : batches) {
                 ctl::ControllerOptions co;
                 co.seed = options.seed;
@@ -220,7 +235,11 @@ nlohmann::json run_controller_bench(const ControllerBenchOptions& options, std::
                 }
                 const Timing t = time_steps(c, obs, sps, options.seconds_per_row);
                 const double flops = static_cast<double>(model->step_flops(false)) * batch;
-                const double bound_ms = std::max(static_cast<double>(bytes) / (bw * 1e9), flops / (peak * 1e9)) * 1e3;
+                auto bound = [&](double gbps, double gops) {
+                    return std::max(static_cast<double>(bytes) / (gbps * 1e9), flops / (gops * 1e9)) * 1e3;
+                };
+                const double bound_ms = bound(bw.wall, peak.wall);
+                const double bound_cpu_ms = bound(bw.cpu, peak.cpu);
                 nlohmann::json row = {{"preset", preset},
                                       {"precision", precision_name},
                                       {"batch", batch},
@@ -230,10 +249,14 @@ nlohmann::json run_controller_bench(const ControllerBenchOptions& options, std::
                                       {"steps_per_s", batch * 1e3 / t.ms_per_step},
                                       {"weight_bytes", bytes},
                                       {"flops", flops},
-                                      {"bandwidth_gbps", bw},
-                                      {"peak_gflops", peak},
+                                      {"bandwidth_gbps", bw.wall},
+                                      {"peak_gflops", peak.wall},
                                       {"bound_ms", bound_ms},
                                       {"ratio_to_bound", t.ms_per_step / bound_ms},
+                                      {"bandwidth_gbps_cpu", bw.cpu},
+                                      {"peak_gflops_cpu", peak.cpu},
+                                      {"bound_cpu_ms", bound_cpu_ms},
+                                      {"ratio_to_bound_cpu", t.cpu_ms_per_step / bound_cpu_ms},
                                       {"repeats_ms", t.repeats_ms}};
                 if (progress) *progress << format_controller_bench({{"rows", {row}}}) << std::flush;
                 result["rows"].push_back(std::move(row));
@@ -254,16 +277,17 @@ std::string format_controller_bench(const nlohmann::json& result) {
             result.value("peak_gflops", 0.0), result.value("peak_gflops_bf16_dot", 0.0),
             result.value("peak_gops_int8_dot", 0.0));
         out << line;
-        std::snprintf(line, sizeof line, "%-8s %-5s %5s %10s %10s %10s %10s %8s %8s %6s\n", "preset", "prec", "batch",
-                      "ms/step", "steps/s", "MB", "MFLOP", "GB/s", "bound", "ratio");
+        std::snprintf(line, sizeof line, "%-8s %-5s %5s %9s %9s %8s %8s %7s %8s %6s %9s %6s\n", "preset", "prec",
+                      "batch", "ms/step", "steps/s", "MB", "MFLOP", "GB/s", "bound", "ratio", "cpu ms", "cpu r");
         out << line;
     }
     for (const auto& r : result.value("rows", nlohmann::json::array())) {
-        std::snprintf(line, sizeof line, "%-8s %-5s %5d %10.4f %10.0f %10.2f %10.2f %8.1f %8.4f %6.2f\n",
+        std::snprintf(line, sizeof line, "%-8s %-5s %5d %9.4f %9.0f %8.2f %8.2f %7.1f %8.4f %6.2f %9.4f %6.2f\n",
                       r.value("preset", "").c_str(), r.value("precision", "").c_str(), r.value("batch", 0),
                       r.value("ms_per_step", 0.0), r.value("steps_per_s", 0.0), r.value("weight_bytes", 0.0) / 1e6,
                       r.value("flops", 0.0) / 1e6, r.value("bandwidth_gbps", 0.0), r.value("bound_ms", 0.0),
-                      r.value("ratio_to_bound", 0.0));
+                      r.value("ratio_to_bound", 0.0), r.value("cpu_ms_per_step", 0.0),
+                      r.value("ratio_to_bound_cpu", 0.0));
         out << line;
     }
     return out.str();

@@ -1,30 +1,20 @@
 // AVX-512 versions of the machine measurements (compiled with -mavx512f -mavx512bf16 -mavx512vnni -mfma;
-// called only when the processor has them). It includes no C++ standard header, so no
-// inline function compiled for AVX-512 is shared with other translation units.
+// called only when the processor has them). It includes no C++ standard header, so no inline function
+// compiled for AVX-512 is shared with other translation units; the caller does the timing.
 #pragma GCC diagnostic ignored "-Wuninitialized"
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 #include <immintrin.h>
-#include <time.h>
 
 #include "machine_peaks.hpp"
 
 namespace i2a::bench::detail {
 namespace {
 
-// clock_gettime rather than <chrono>: an inline standard-library template instantiated here would be compiled
-// for AVX-512 and could be the copy the linker keeps for the whole program.
-double now() {
-    timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
-}
-
 // Twelve independent accumulators, held in named variables so that they stay in registers, cover the
 // latency x throughput of two FMA (or dot-product) pipes. The empty asm keeps the chains from being folded.
 template <class Acc, class Step>
 double peak(long iters, Acc a, Acc b, Step step, double ops_per_instr) {
     Acc r0 = a, r1 = a, r2 = a, r3 = a, r4 = a, r5 = a, r6 = a, r7 = a, r8 = a, r9 = a, r10 = a, r11 = a;
-    const double t0 = now();
     for (long i = 0; i < iters; ++i) {
         r0 = step(r0, a, b), r1 = step(r1, a, b), r2 = step(r2, a, b), r3 = step(r3, a, b);
         r4 = step(r4, a, b), r5 = step(r5, a, b), r6 = step(r6, a, b), r7 = step(r7, a, b);
@@ -32,15 +22,13 @@ double peak(long iters, Acc a, Acc b, Step step, double ops_per_instr) {
         __asm__ volatile("" : "+v"(r0), "+v"(r1), "+v"(r2), "+v"(r3), "+v"(r4), "+v"(r5));
         __asm__ volatile("" : "+v"(r6), "+v"(r7), "+v"(r8), "+v"(r9), "+v"(r10), "+v"(r11));
     }
-    const double t = now() - t0;
-    return 12.0 * ops_per_instr * static_cast<double>(iters) / t;
+    return 12.0 * ops_per_instr * static_cast<double>(iters);
 }
 
 }  // namespace
 
-double triad_avx512(float* a, const float* b, const float* c, std::size_t n, int reps) {
+void triad_avx512(float* a, const float* b, const float* c, std::size_t n, int reps) {
     const __m512 s = _mm512_set1_ps(3.0f);
-    const double t0 = now();
     for (int r = 0; r < reps; ++r) {
         std::size_t i = 0;
         for (; i + 16 <= n; i += 16) {
@@ -49,7 +37,6 @@ double triad_avx512(float* a, const float* b, const float* c, std::size_t n, int
         for (; i < n; ++i) a[i] = b[i] + 3.0f * c[i];
         __asm__ volatile("" ::: "memory");
     }
-    return now() - t0;
 }
 
 double fma_peak_avx512(long iters) {
@@ -63,7 +50,9 @@ double bf16_peak_avx512(long iters) {
     return peak(
         iters, reinterpret_cast<const __m512&>(a), reinterpret_cast<const __m512&>(a),
         [](__m512 v, __m512 x, __m512 y) {
-            return _mm512_dpbf16_ps(v, reinterpret_cast<__m512bh&>(x), reinterpret_cast<__m512bh&>(y));
+            // Inline asm as in the kernels: the accumulator stays in place.
+            __asm__("vdpbf16ps %[y], %[x], %[v]" : [v] "+v"(v) : [x] "v"(x), [y] "v"(y));
+            return v;
         },
         64.0);
 }
@@ -71,7 +60,11 @@ double bf16_peak_avx512(long iters) {
 double vnni_peak_avx512(long iters) {
     return peak(
         iters, _mm512_set1_epi8(1), _mm512_set1_epi8(1),
-        [](__m512i v, __m512i x, __m512i y) { return _mm512_dpbusd_epi32(v, x, y); }, 128.0);
+        [](__m512i v, __m512i x, __m512i y) {
+            __asm__("vpdpbusd %[y], %[x], %[v]" : [v] "+v"(v) : [x] "v"(x), [y] "v"(y));
+            return v;
+        },
+        128.0);
 }
 
 }  // namespace i2a::bench::detail

@@ -39,6 +39,29 @@ void matmul_int8_avx512(const MatView& w, const std::uint32_t* x, std::size_t xs
     matmul_driver<OpInt8>(w, x, xs, xscale, batch, y, ys);
 }
 
+namespace {
+
+// Quantises one block of 128 whole columns: no masks, all eight vectors kept in registers between the two passes.
+inline float quantise_full_block(const float* src, std::uint8_t* dst) {
+    __m512 v[8];
+    __m512 vmax = _mm512_setzero_ps();
+    for (int i = 0; i < 8; ++i) {
+        v[i] = _mm512_loadu_ps(src + 16 * i);
+        vmax = _mm512_max_ps(vmax, _mm512_abs_ps(v[i]));
+    }
+    const float amax = _mm512_reduce_max_ps(vmax);
+    const float scale = amax > 0.0f ? amax / 127.0f : 1.0f;
+    const __m512 inv = _mm512_set1_ps(1.0f / scale);
+    const __m128i offset = _mm_set1_epi8(static_cast<char>(0x80));
+    for (int i = 0; i < 8; ++i) {
+        const __m128i q = _mm512_cvtsepi32_epi8(_mm512_cvtps_epi32(_mm512_mul_ps(v[i], inv)));
+        _mm_storeu_si128(reinterpret_cast<__m128i*>(dst + 16 * i), _mm_xor_si128(q, offset));
+    }
+    return scale;
+}
+
+}  // namespace
+
 void prepare_int8_avx512(const float* in, std::size_t in_stride, int cols, int batch, std::uint32_t* x, std::size_t xs,
                          int ksteps, float* xscale) {
     const int nblocks = int8_blocks(ksteps);
@@ -51,6 +74,10 @@ void prepare_int8_avx512(const float* in, std::size_t in_stride, int cols, int b
             const int c0 = j * kInt8Block * 4;
             const int e1 = c0 + kInt8Block * 4 < ksteps * 4 ? c0 + kInt8Block * 4 : ksteps * 4;
             const int c1 = e1 < cols ? e1 : cols;
+            if (c1 - c0 == 128 && e1 == c1) {
+                xscale[b * nblocks + j] = quantise_full_block(src + c0, dst + c0);
+                continue;
+            }
             __m512 vmax = _mm512_setzero_ps();
             for (int c = c0; c < c1; c += 16) {
                 const int left = c1 - c;
