@@ -24,7 +24,8 @@ function(i2a_controller_add_sources target)
     ${dir}/src/language_encoder.cpp ${dir}/src/model.cpp ${dir}/src/safetensors.cpp ${dir}/src/weights.cpp)
   target_include_directories(${target} PUBLIC
     $<BUILD_INTERFACE:${dir}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-  target_link_libraries(${target} PUBLIC i2a_core PRIVATE i2a_yaml Eigen3::Eigen nlohmann_json::nlohmann_json)
+  # nlohmann_json is header-only and used only in .cpp files: nothing for an installed consumer to link.
+  target_link_libraries(${target} PUBLIC i2a_core PRIVATE i2a_yaml Eigen3::Eigen $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>)
   i2a_target_warnings(${target})
   set(base -mavx512f -mavx512bw -mavx512dq -mavx512vl -mfma)
   if(I2A_CXX_HAS_AVX512)

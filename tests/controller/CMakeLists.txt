@@ -16,3 +16,17 @@ i2a_add_test(controller_no_malloc_tests LABEL unit
 target_include_directories(controller_no_malloc_tests PRIVATE ${I2A_CONTROLLER_DIR}/src)
 target_compile_definitions(controller_no_malloc_tests PRIVATE EIGEN_RUNTIME_NO_MALLOC)
 target_compile_options(controller_no_malloc_tests PRIVATE -UNDEBUG)
+
+# Every public header compiles on its own, warning-free, with only the library's public include paths (so no
+# Eigen, yaml-cpp or nlohmann header can hide in one).
+file(GLOB controller_public_headers ${I2A_CONTROLLER_DIR}/include/i2a/controller/*.hpp)
+set(controller_header_tus "")
+foreach(header ${controller_public_headers})
+  get_filename_component(name ${header} NAME_WE)
+  set(tu ${CMAKE_CURRENT_BINARY_DIR}/public_header_${name}.cpp)
+  file(CONFIGURE OUTPUT ${tu} CONTENT "#include \"i2a/controller/${name}.hpp\"\n")
+  list(APPEND controller_header_tus ${tu})
+endforeach()
+add_library(controller_public_headers OBJECT ${controller_header_tus})
+target_link_libraries(controller_public_headers PRIVATE i2a::controller)
+target_compile_options(controller_public_headers PRIVATE -Wall -Wextra -Wpedantic -Wshadow -Werror)
