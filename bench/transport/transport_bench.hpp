@@ -18,7 +18,8 @@ struct TransportBenchOptions {
     std::string self_exe;
     /// (ping vendor, pong vendor); empty = every pairing of the compiled-in vendors.
     std::vector<std::pair<std::string, std::string>> pairs;
-    std::vector<std::size_t> sizes{64, 12 * 1024, 150 * 1024};
+    /// 64 B, a 64x64 RGB frame, a 224x224 RGB frame.
+    std::vector<std::size_t> sizes{64, 64 * 64 * 3, 224 * 224 * 3};
     int count = 2000;   ///< timed round trips per row and side, split over `rounds`
     int warmup = 100;   ///< untimed round trips at the start of each session
     int rounds = 4;     ///< i2a and raw sessions alternate this many times per row (drift cancels out)

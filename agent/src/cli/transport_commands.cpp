@@ -270,7 +270,7 @@ void add_transport_commands(CLI::App& app, CLI::App& bench, Action& action) {
 
     static BenchTransportFlags bt;
     CLI::App* bt_cmd = bench.add_subcommand(
-        "transport", "RTT through i2a and through each vendor's raw API, every vendor pairing, 64 B / 12 KiB / 150 KiB");
+        "transport", "RTT through i2a and through each vendor's raw API, every vendor pairing, 64 B / 64x64 / 224x224 RGB");
     bt_cmd->add_flag("--json", bt.json, "Print the result as JSON (progress goes to stderr)");
     bt_cmd->add_option("--count", bt.count, "Timed round trips per row and side")->check(CLI::Range(10, 1000000))
         ->capture_default_str();
@@ -278,7 +278,7 @@ void add_transport_commands(CLI::App& app, CLI::App& bench, Action& action) {
         ->capture_default_str();
     bt_cmd->add_option("--domain", bt.domain, "DDS domain id")->check(CLI::Range(0, mw::max_domain_id))
         ->capture_default_str();
-    bt_cmd->add_option("--size", bt.sizes, "Payload sizes (default 64 12KiB 150KiB)");
+    bt_cmd->add_option("--size", bt.sizes, "Payload sizes (default 64, 12288 = 64x64 RGB, 150528 = 224x224 RGB)");
     bt_cmd->add_option("--pair", bt.pairs, "PING_VENDOR:PONG_VENDOR rows (default: every pairing)");
     bt_cmd->callback([&action] { action = [] { return run_bench_transport(bt); }; });
 
