@@ -15,6 +15,10 @@
 namespace i2a::controller::detail {
 namespace {
 
+// How far ahead each panel stream is prefetched: the hardware prefetcher alone leaves the batched
+// (compute-heavy) loops waiting on DRAM when the weights do not fit in the last-level cache.
+constexpr int kPrefetchBytes = 4096;
+
 // P panels (16 rows each) x B batch items of accumulators. Each weight vector is loaded once and used B times;
 // each broadcast activation is used P times. The k range is cut into Op::kBlock blocks whose partial sums
 // are folded into fp32 totals (blocked summation for fp32/bf16, per-block activation scales for int8).
@@ -52,6 +56,7 @@ inline void micro(const MatView& w, int panel0, const std::uint32_t* x, std::siz
 #pragma GCC unroll 8
             for (int p = 0; p < P; ++p) {
                 const __m512i wv = _mm512_load_si512(reinterpret_cast<const void*>(base + p * pstride + k * 64));
+                _mm_prefetch(reinterpret_cast<const char*>(base + p * pstride + k * 64 + kPrefetchBytes), _MM_HINT_T0);
 #pragma GCC unroll 8
                 for (int b = 0; b < B; ++b) acc[p][b][u] = Op::dot(acc[p][b][u], wv, xv[b]);
             }
