@@ -2,7 +2,7 @@
 # small executable around it.
 add_library(i2a_bench_controller STATIC controller_bench.cpp machine_peaks.cpp)
 target_include_directories(i2a_bench_controller PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(i2a_bench_controller PUBLIC i2a::controller nlohmann_json::nlohmann_json)
+target_link_libraries(i2a_bench_controller PUBLIC i2a::controller nlohmann_json::nlohmann_json PRIVATE Eigen3::Eigen)
 i2a_target_warnings(i2a_bench_controller)
 if(I2A_CXX_HAS_AVX512 AND I2A_CXX_HAS_AVX512BF16 AND I2A_CXX_HAS_AVX512VNNI)
   target_sources(i2a_bench_controller PRIVATE machine_peaks_avx512.cpp)

@@ -1,6 +1,7 @@
 // The controller benchmark: rows of (preset, precision, batch) with their roofline bound.
 #include "controller_bench.hpp"
 
+#include <Eigen/Core>
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -122,6 +123,50 @@ Peaks measure_peaks() {
     return p;
 }
 
+// The reference the kernels are measured against: the step's matrix-vector products (every layer a step
+// reads, batch 1) as plain Eigen fp32 row-major GEMV, compiled with the project's default flags. It leaves out
+// the element-wise work, so it is a lower bound on a plain Eigen step.
+nlohmann::json eigen_gemv_baseline(const std::string& preset, const ctl::HyperParams& hp, const ctl::Weights& w,
+                                   double seconds) {
+    using Matrix = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+    std::vector<Matrix> mats;
+    for (const auto& spec : ctl::tensor_specs(hp)) {
+        const std::string& n = spec.name;
+        if (n.size() < 7 || n.compare(n.size() - 7, 7, ".weight") != 0 || n.rfind("value.", 0) == 0) continue;
+        const ctl::Tensor& t = w.at(n);
+        // Dense [out, in]; block-diagonal [G, out, in] as G matrices; conv [out, in, 4, 4] as [out, in * 16].
+        const std::int64_t groups = t.shape.size() == 3 ? t.shape[0] : 1;
+        const std::int64_t rows = t.shape.size() == 3 ? t.shape[1] : t.shape[0];
+        const auto cols = static_cast<std::int64_t>(t.numel() / static_cast<std::size_t>(groups * rows));
+        for (std::int64_t g = 0; g < groups; ++g) {
+            mats.push_back(Eigen::Map<const Matrix>(t.data.data() + g * rows * cols, rows, cols));
+        }
+    }
+    std::vector<Eigen::VectorXf> xs, ys;
+    for (const auto& m : mats) {
+        xs.push_back(Eigen::VectorXf::Ones(m.cols()));
+        ys.push_back(Eigen::VectorXf::Zero(m.rows()));
+    }
+    auto step = [&] {
+        for (std::size_t i = 0; i < mats.size(); ++i) ys[i].noalias() = mats[i] * xs[i];
+    };
+    step();
+    const double t0 = now();
+    step();
+    const long n = std::max(3L, static_cast<long>(seconds / kRepeats / std::max(1e-7, now() - t0)));
+    std::vector<double> wall, cpu;
+    for (int r = 0; r < kRepeats; ++r) {
+        const double w0 = now(), c0 = thread_cpu_now();
+        for (long i = 0; i < n; ++i) step();
+        wall.push_back((now() - w0) / static_cast<double>(n) * 1e3);
+        cpu.push_back((thread_cpu_now() - c0) / static_cast<double>(n) * 1e3);
+    }
+    return {{"preset", preset},
+            {"what", "plain Eigen fp32 GEMV of every layer a step reads, batch 1 (no element-wise work)"},
+            {"ms_per_step", median(wall)},
+            {"cpu_ms_per_step", median(cpu)}};
+}
+
 ctl::HyperParams bench_sizes(const std::string& preset) {
     ctl::HyperParams hp = ctl::hparams_preset(preset);
     hp.obs_dim = kObsDim;
@@ -196,9 +241,18 @@ nlohmann::json run_controller_bench(const ControllerBenchOptions& options, std::
     double largest_ws = 0.0;
 
     ctl::HashingEncoder encoder;
+    result["baseline_rows"] = nlohmann::json::array();
     for (const auto& preset : presets) {
         const ctl::HyperParams hp = bench_sizes(preset);
         const ctl::Weights weights = ctl::Weights::random(hp, options.seed);
+        if (options.eigen_baseline) {
+            result["baseline_rows"].push_back(eigen_gemv_baseline(preset, hp, weights, options.seconds_per_row));
+            if (progress) {
+                const auto& b = result["baseline_rows"].back();
+                *progress << preset << " plain Eigen fp32 GEMV baseline, batch 1: " << b["ms_per_step"].get<double>()
+                          << " ms/step (cpu " << b["cpu_ms_per_step"].get<double>() << ")\n";
+            }
+        }
         for (const auto& precision_name : precisions) {
             ctl::ModelOptions mo;
             mo.precision = ctl::parse_precision(precision_name);
@@ -288,6 +342,11 @@ std::string format_controller_bench(const nlohmann::json& result) {
                       r.value("flops", 0.0) / 1e6, r.value("bandwidth_gbps", 0.0), r.value("bound_ms", 0.0),
                       r.value("ratio_to_bound", 0.0), r.value("cpu_ms_per_step", 0.0),
                       r.value("ratio_to_bound_cpu", 0.0));
+        out << line;
+    }
+    for (const auto& b : result.value("baseline_rows", nlohmann::json::array())) {
+        std::snprintf(line, sizeof line, "%-8s plain Eigen fp32 GEMV reference, batch 1: %.4f ms/step (cpu %.4f)\n",
+                      b.value("preset", "").c_str(), b.value("ms_per_step", 0.0), b.value("cpu_ms_per_step", 0.0));
         out << line;
     }
     return out.str();

@@ -21,6 +21,7 @@ struct ControllerBenchOptions {
     std::vector<int> batches;
     double seconds_per_row = 1.0;  ///< time spent timing each row (split over 5 repeats; the median is kept)
     std::uint64_t seed = 1;        ///< weights and observations
+    bool eigen_baseline = true;    ///< also time the step's products as plain Eigen fp32 GEMV (`baseline_rows`)
 };
 
 /// Runs the rows and returns {"rows": [...], "bandwidth_gbps", "peak_gflops", ...}; each row has preset,

@@ -15,7 +15,10 @@ int main(int argc, char** argv) {
         app.add_option("--batch", options.batches, "agents stepped together (default: 1 and 8)");
         app.add_option("--seconds", options.seconds_per_row, "timing per row")->check(CLI::PositiveNumber);
         app.add_option("--seed", options.seed, "weights and observations seed");
+        bool no_baseline = false;
+        app.add_flag("--no-baseline", no_baseline, "skip the plain Eigen fp32 GEMV reference");
         CLI11_PARSE(app, argc, argv);
+        options.eigen_baseline = !no_baseline;
         const auto result = i2a::bench::run_controller_bench(options, json ? &std::cerr : &std::cout);
         if (json) {
             std::cout << result.dump(2) << "\n";
