@@ -30,3 +30,7 @@ endforeach()
 add_library(controller_public_headers OBJECT ${controller_header_tus})
 target_link_libraries(controller_public_headers PRIVATE i2a::controller)
 target_compile_options(controller_public_headers PRIVATE -Wall -Wextra -Wpedantic -Wshadow -Werror)
+
+i2a_add_test(controller_bench_tests LABEL unit
+  SOURCES bench_test.cpp
+  LIBRARIES i2a_bench_controller)
