@@ -111,7 +111,7 @@ struct Controller::Workspace {
     AlignedVector<std::uint32_t> words;
     AlignedVector<float> xscale;
     std::size_t words_stride = 0;
-    AlignedVector<float> e_in, ehat, x_sym, enc_a, enc_b, core_x, block_in, u, gates, h_new, post_in, post_h, logits,
+    AlignedVector<float> e_in, ehat, x_sym, enc_a, enc_b, core_x, u_part, u, gates, h_new, post_in, post_h, logits,
         feat, actor_a, actor_b, stop_a, stop_b, value_a, value_b, actor_out, stop_out, value_out;
     AlignedVector<float> fmap_a, fmap_b, im2col;
 
@@ -140,7 +140,7 @@ Controller::Controller(std::shared_ptr<const Model> model, const ControllerOptio
     Workspace& w = *ws_;
     const std::size_t n = agents;
     w.n = n;
-    const std::size_t D = hp.deter, H = hp.hidden, U = hp.units, G = hp.blocks, T = hp.token_dim();
+    const std::size_t D = hp.deter, H = hp.hidden, U = hp.units, T = hp.token_dim();
     Workspace::size(w.h, n * D);
     Workspace::size(w.z, n * hp.latent_dim());
     Workspace::size(w.a_prev, n * hp.action_input_dim());
@@ -163,7 +163,7 @@ Controller::Controller(std::shared_ptr<const Model> model, const ControllerOptio
     Workspace::size(w.enc_a, n * U);
     Workspace::size(w.enc_b, n * U);
     Workspace::size(w.core_x, n * 4 * H);
-    Workspace::size(w.block_in, n * (D + G * 4 * H));
+    Workspace::size(w.u_part, n * D);
     Workspace::size(w.u, n * D);
     Workspace::size(w.gates, n * 3 * D);
     Workspace::size(w.h_new, n * D);
@@ -240,34 +240,40 @@ class Pass {
         }
     }
 
-    void block(const detail::BlockLayer& l, const float* x, std::size_t xs, float* y, std::size_t ys) {
+    // y = blocks(own slices of x) [+ shared(common)], then RMSNorm + SiLU when the layer has it.
+    void block(const detail::BlockLayer& l, const float* x, std::size_t xs, const float* common, std::size_t cs,
+               float* y, std::size_t ys) {
+        const bool shared = l.shared.rows() > 0;
+        float* own = shared ? w_.u_part.data() : y;  // with a shared part, blocks go to a scratch sum
+        const std::size_t os = shared ? static_cast<std::size_t>(l.shared.rows()) : ys;
         for (std::size_t g = 0; g < l.blocks.size(); ++g) {
             const auto& mat = l.blocks[g];
             mat.prepare(x + g * l.in_per_block, xs, n_, w_.words.data(), w_.words_stride, w_.xscale.data());
-            mat.multiply(w_.words.data(), w_.words_stride, w_.xscale.data(), n_, y + g * l.out_per_block, ys);
+            mat.multiply(w_.words.data(), w_.words_stride, w_.xscale.data(), n_, own + g * l.out_per_block, os);
+        }
+        const int out = static_cast<int>(l.blocks.size()) * l.out_per_block;
+        if (shared) {
+            l.shared.prepare(common, cs, n_, w_.words.data(), w_.words_stride, w_.xscale.data());
+            l.shared.multiply(w_.words.data(), w_.words_stride, w_.xscale.data(), n_, y, ys);
+            for (int b = 0; b < n_; ++b) {
+                Eigen::Map<Eigen::ArrayXf>(y + b * ys, out) += Eigen::Map<const Eigen::ArrayXf>(own + b * os, out);
+            }
         }
         if (!l.norm_scale.empty()) {
-            const int out = static_cast<int>(l.blocks.size()) * l.out_per_block;
             for (int b = 0; b < n_; ++b) m_.norm_silu(y + b * ys, out, l.norm_scale.data(), detail::kNormEps);
         }
     }
 
     // h_t = f(h_{t-1}, z_{t-1}, a_{t-1}, ê_{t-1}): DreamerV3's block GRU with a fourth input branch.
     void core() {
-        const std::size_t D = hp_.deter, H = hp_.hidden, G = hp_.blocks, Dg = D / G, in_g = Dg + 4 * H;
+        const std::size_t D = hp_.deter, H = hp_.hidden, G = hp_.blocks, Dg = D / G;
         dense(m_.dynin[0], w_.h.data(), D, w_.core_x.data(), 4 * H);
         dense(m_.dynin[1], w_.z.data(), hp_.latent_dim(), w_.core_x.data() + H, 4 * H);
         dense(m_.dynin[2], w_.a_prev.data(), hp_.action_input_dim(), w_.core_x.data() + 2 * H, 4 * H);
         dense(m_.dynin[3], w_.e_prev.data(), H, w_.core_x.data() + 3 * H, 4 * H);
-        for (int b = 0; b < n_; ++b) {
-            for (std::size_t g = 0; g < G; ++g) {
-                float* dst = w_.block_in.data() + b * G * in_g + g * in_g;
-                std::memcpy(dst, w_.h.data() + b * D + g * Dg, Dg * sizeof(float));
-                std::memcpy(dst + Dg, w_.core_x.data() + b * 4 * H, 4 * H * sizeof(float));
-            }
-        }
-        block(m_.dynhid, w_.block_in.data(), G * in_g, w_.u.data(), D);
-        block(m_.dyngru, w_.u.data(), D, w_.gates.data(), 3 * D);
+        // Block g reads [h_{t-1}[g] | x]: its own slice of h and the branches x shared by all blocks.
+        block(m_.dynhid, w_.h.data(), D, w_.core_x.data(), 4 * H, w_.u.data(), D);
+        block(m_.dyngru, w_.u.data(), D, nullptr, 0, w_.gates.data(), 3 * D);
         for (int b = 0; b < n_; ++b) {
             for (std::size_t g = 0; g < G; ++g) {
                 m_.gru(w_.gates.data() + b * 3 * D + g * 3 * Dg, w_.h.data() + b * D + g * Dg,

@@ -62,18 +62,26 @@ struct Packer {
         return d;
     }
 
-    BlockLayer block(const detail::LayerSpec& l) {
+    // `shared_in`: trailing input columns common to all blocks (packed once as a dense matrix).
+    BlockLayer block(const detail::LayerSpec& l, int shared_in) {
         BlockLayer b;
-        b.in_per_block = l.in / l.groups;
+        const int in_g = l.in / l.groups;  // columns of one block in the tensor: own slice, then shared
+        b.in_per_block = in_g - shared_in;
         b.out_per_block = l.out / l.groups;
         const Tensor& weight = w.at(l.name + ".weight");
         const Tensor& bias = w.at(l.name + ".bias");
+        const auto stride = static_cast<std::size_t>(in_g);  // blocks are contiguous: one row stride for all
         for (int g = 0; g < l.groups; ++g) {
-            const std::size_t offset = static_cast<std::size_t>(g) * b.out_per_block * b.in_per_block;
-            b.blocks.emplace_back(weight.data.data() + offset, b.out_per_block, b.in_per_block,
-                                  static_cast<std::size_t>(b.in_per_block), bias.data.data() + g * b.out_per_block,
-                                  options.precision, options.allow_simd);
+            const std::size_t offset = static_cast<std::size_t>(g) * b.out_per_block * in_g;
+            b.blocks.emplace_back(weight.data.data() + offset, b.out_per_block, b.in_per_block, stride,
+                                  shared_in > 0 ? nullptr : bias.data.data() + g * b.out_per_block, options.precision,
+                                  options.allow_simd);
             track(b.blocks.back());
+        }
+        if (shared_in > 0) {
+            b.shared = PackedMatrix(weight.data.data() + b.in_per_block, l.out, shared_in, stride, bias.data.data(),
+                                    options.precision, options.allow_simd);
+            track(b.shared);
         }
         b.norm_scale = norm_of(l);
         return b;
@@ -131,7 +139,8 @@ std::shared_ptr<const Model> Model::create(const HyperParams& hp, const Weights&
             continue;
         }
         if (l.kind == detail::LayerKind::block) {
-            *blocks.at(n) = pk.block(l);
+            // dynhid blocks read [h_g | x] with x = the four input branches (4H) shared by all blocks.
+            *blocks.at(n) = pk.block(l, n == "rssm.dynhid" ? 4 * hp.hidden : 0);
             continue;
         }
         if (const auto it = single.find(n); it != single.end()) {
@@ -184,7 +193,7 @@ void for_each_step_matrix(const Model::Impl& m, bool with_value, F f) {
     };
     auto block = [&f](const BlockLayer& l) {
         for (const auto& b : l.blocks) f(b, std::size_t{0}, 1u);
-        f(PackedMatrix{}, l.norm_scale.size(), 1u);
+        f(l.shared, l.norm_scale.size(), 1u);
     };
     dense(m.lang_proj);
     stack(m.enc);

@@ -26,10 +26,15 @@ struct DenseLayer {
 
 /// A block-diagonal layer: block g maps its own input slice to its own output slice; RMSNorm (when present)
 /// runs over the whole output, as in DreamerV3's block GRU.
+///
+/// When every block's input ends with the same shared vector (the core's [h_g | x] with x common to all
+/// blocks), the columns that read it are packed as one dense matrix `shared` [out, shared_in] with the bias,
+/// and `blocks` keep only the columns of the blocks' own slices: x is then converted once, not once per block.
 struct BlockLayer {
     std::vector<PackedMatrix> blocks;
+    PackedMatrix shared;  ///< rows() == 0 when the blocks read nothing in common
     AlignedVector<float> norm_scale;
-    int in_per_block = 0;
+    int in_per_block = 0;  ///< own-slice inputs of each block
     int out_per_block = 0;
 };
 
