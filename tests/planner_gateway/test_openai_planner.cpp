@@ -48,12 +48,13 @@ json body_of(const testing::RecordedRequest& r) { return json::parse(r.body); }
 
 std::vector<std::uint8_t> base64_decode(const std::string& s) {
     std::vector<std::uint8_t> out;
-    int val = 0, bits = -8;
+    std::uint32_t val = 0;  // only the low 14 bits matter; unsigned so the shift wraps
+    int bits = -8;
     for (unsigned char c : s) {
         const char* table = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
         const char* p = std::strchr(table, c);
         if (c == '=' || p == nullptr) break;
-        val = (val << 6) + static_cast<int>(p - table);
+        val = (val << 6) + static_cast<std::uint32_t>(p - table);
         bits += 6;
         if (bits >= 0) {
             out.push_back(static_cast<std::uint8_t>((val >> bits) & 0xFF));
