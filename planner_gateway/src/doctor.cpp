@@ -1,4 +1,5 @@
 // `i2a doctor planner`: one real request to an OpenAI-compatible endpoint, with a test frame.
+#include <cstdlib>
 #include <nlohmann/json.hpp>
 
 #include "i2a/core/error.hpp"
@@ -86,6 +87,13 @@ int run_doctor_planner(const DoctorOptions& o, std::ostream& out, std::ostream& 
         return finish(2, e.what(), "");
     }
 
+    if (o.scenario_path.empty() && !cfg.openai.api_key_env.empty()) {
+        const char* key = std::getenv(cfg.openai.api_key_env.c_str());
+        if (key == nullptr || *key == '\0') {
+            return finish(2, "--api-key-env: environment variable " + cfg.openai.api_key_env +
+                                 " is not set (it should hold the API key)", "");
+        }
+    }
     std::unique_ptr<OpenAiPlanner> planner;
     try {
         planner = std::make_unique<OpenAiPlanner>(cfg);

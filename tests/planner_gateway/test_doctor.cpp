@@ -116,7 +116,9 @@ TEST(DoctorPlanner, UnsetApiKeyVariableIsAClearError) {
     ::unsetenv("I2A_PG_DOCTOR_KEY_NOT_SET");
     const DoctorRun run = doctor(o);
     EXPECT_EQ(run.code, 2);
-    EXPECT_NE(run.err.find("environment variable I2A_PG_DOCTOR_KEY_NOT_SET is not set"), std::string::npos) << run.err;
+    EXPECT_NE(run.err.find("error: --api-key-env: environment variable I2A_PG_DOCTOR_KEY_NOT_SET is not set"),
+              std::string::npos)
+        << run.err;
     EXPECT_EQ(server.request_count(), 0u);
 }
 
@@ -140,6 +142,16 @@ TEST(DoctorPlanner, ReadsTheAgentFromAScenario) {
     EXPECT_NE(run.out.find("api key:   from $I2A_PG_DOCTOR_KEY"), std::string::npos);
     EXPECT_EQ(run.out.find("sk-doctor"), std::string::npos);
     EXPECT_EQ(server.requests()[0].authorization, "Bearer sk-doctor");
+    ::unsetenv("I2A_PG_DOCTOR_KEY_GONE");
+    const std::string unset = dir.write("u.yaml", "agents:\n  - id: a\n    planner: {kind: openai, model: m, api_key_env: I2A_PG_DOCTOR_KEY_GONE}\n");
+    DoctorOptions from_scenario;
+    from_scenario.scenario_path = unset;
+    from_scenario.agent_id = "a";
+    run = doctor(from_scenario);
+    EXPECT_EQ(run.code, 2);
+    EXPECT_NE(run.err.find("u.yaml: 'agents.a.planner.api_key_env': environment variable I2A_PG_DOCTOR_KEY_GONE is not set"),
+              std::string::npos)
+        << run.err;
     o.agent_id = "chef_1";
     run = doctor(o);
     EXPECT_EQ(run.code, 2);
