@@ -286,29 +286,36 @@ TEST_F(FastDds, VendorXmlFastDdsRejectsIsOneClearError) {
 }
 
 // The file's default data_writer / data_reader profiles are the base of every endpoint, under the
-// YAML fields: exclusive ownership (not a YAML field) comes from the XML, and with it a reader
-// hears only one of two writers of the same agent; without the file it hears both.
+// YAML fields. Exclusive ownership and its strength are not YAML fields: from the XML, a reader
+// hears only the stronger of two writers of the same agent; without the files it hears both.
 TEST_F(FastDds, VendorXmlDefaultProfilesApply) {
     TempDir dir;
-    const std::string xml = dir.write("profiles.xml", R"(<?xml version="1.0" encoding="UTF-8"?>
+    const auto profiles = [&](const std::string& name, int strength) {
+        return dir.write(name + ".xml", R"(<?xml version="1.0" encoding="UTF-8"?>
 <dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
   <profiles>
-    <participant profile_name="i2a_test_participant" is_default_profile="true">
+    <participant profile_name="i2a_test_)" + name + R"(_participant" is_default_profile="true">
       <rtps><name>from-xml</name></rtps>
     </participant>
-    <data_writer profile_name="i2a_test_writer" is_default_profile="true">
-      <qos><ownership><kind>EXCLUSIVE</kind></ownership></qos>
+    <data_writer profile_name="i2a_test_)" + name + R"(_writer" is_default_profile="true">
+      <qos>
+        <ownership><kind>EXCLUSIVE</kind></ownership>
+        <ownershipStrength><value>)" + std::to_string(strength) + R"(</value></ownershipStrength>
+      </qos>
     </data_writer>
-    <data_reader profile_name="i2a_test_reader" is_default_profile="true">
+    <data_reader profile_name="i2a_test_)" + name + R"(_reader" is_default_profile="true">
       <qos><ownership><kind>EXCLUSIVE</kind></ownership></qos>
     </data_reader>
   </profiles>
 </dds>
 )");
-    const auto senders_heard = [&](const mw::TransportConfig& t, const std::string& topic) {
-        mw::Participant a(t);
-        mw::Participant b(t);
-        mw::Participant sub(t);
+    };
+    // The strong writer speaks first, then the weak one: exclusive ownership keeps the strong one.
+    const auto senders_heard = [&](const mw::TransportConfig& strong, const mw::TransportConfig& weak,
+                                   const std::string& topic) {
+        mw::Participant a(strong);
+        mw::Participant b(weak);
+        mw::Participant sub(strong);
         auto reader = sub.create_reader<msg::Instruction>(keep_all(), topic);
         auto wa = a.create_writer<msg::Instruction>(keep_all(), topic);
         auto wb = b.create_writer<msg::Instruction>(keep_all(), topic);
@@ -316,23 +323,22 @@ TEST_F(FastDds, VendorXmlDefaultProfilesApply) {
         EXPECT_TRUE(wa.wait_for_matched(1, 10s));
         EXPECT_TRUE(wb.wait_for_matched(1, 10s));
         msg::Instruction s = full_instruction(1);
-        for (int i = 0; i < 5; ++i) {
-            s.planner = "a";
-            EXPECT_TRUE(wa.write(s));
-            s.planner = "b";
-            EXPECT_TRUE(wb.write(s));
-        }
+        s.planner = "strong";
+        for (int i = 0; i < 5; ++i) EXPECT_TRUE(wa.write(s));
         EXPECT_TRUE(wa.wait_for_acknowledgments(10s));
+        s.planner = "weak";
+        for (int i = 0; i < 5; ++i) EXPECT_TRUE(wb.write(s));
         EXPECT_TRUE(wb.wait_for_acknowledgments(10s));
         std::set<std::string> heard;
         for (const auto& got : reader.take()) heard.insert(got.planner);
-        return heard.size();
+        return heard;
     };
-    mw::TransportConfig plain = fast();
-    EXPECT_EQ(senders_heard(plain, test_topic("shared")), 2u);
-    mw::TransportConfig with_xml = fast();
-    with_xml.vendor_xml_file = xml;
-    EXPECT_EQ(senders_heard(with_xml, test_topic("exclusive")), 1u);
+    EXPECT_EQ(senders_heard(fast(), fast(), test_topic("shared")), (std::set<std::string>{"strong", "weak"}));
+    mw::TransportConfig strong = fast();
+    strong.vendor_xml_file = profiles("strong", 10);
+    mw::TransportConfig weak = fast();
+    weak.vendor_xml_file = profiles("weak", 1);
+    EXPECT_EQ(senders_heard(strong, weak, test_topic("exclusive")), (std::set<std::string>{"strong"}));
 }
 
 }  // namespace
