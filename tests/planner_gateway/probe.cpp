@@ -1,6 +1,9 @@
 // A small command-line front end for end-to-end checks of the planner gateway's entry points:
 //   probe doctor [scenario.yaml --agent ID | --base-url URL --model NAME] [--api-key-env VAR] [--json]
 //   probe planner scenario.yaml --agent ID        (Ctrl-C stops it)
+//   probe react [--vendor NAME] [--domain D] [--rounds N]
+//     a replay planner's gateway over DDS in this process: wall time from writing a stop event
+//     to receiving the next instruction (what the gateway adds to instruction staleness).
 //   probe overhead [--frames K] [--size WxH] [--calls N]
 //     advance calls of the openai planner against a loopback server that answers at once:
 //     what the planner itself costs per call (request building, JPEG, HTTP, parsing).
@@ -13,7 +16,10 @@
 #include <vector>
 
 #include "chat_server.hpp"
+#include "i2a/middleware/participant.hpp"
+#include "i2a/planner_gateway/basic_planners.hpp"
 #include "i2a/planner_gateway/commands.hpp"
+#include "i2a/planner_gateway/gateway.hpp"
 #include "i2a/planner_gateway/openai_planner.hpp"
 
 namespace {
@@ -62,6 +68,63 @@ int overhead(int frames, int width, int height, int calls) {
     return planner.metrics().total_failures() == 0 ? 0 : 1;
 }
 
+void print_stats(const char* what, std::vector<double> ms) {
+    std::sort(ms.begin(), ms.end());
+    double sum = 0;
+    for (double v : ms) sum += v;
+    std::cout << what << ": " << ms.size() << " rounds, mean " << sum / ms.size() << " ms, median " << ms[ms.size() / 2]
+              << " ms, p95 " << ms[std::min(ms.size() - 1, ms.size() * 95 / 100)] << " ms, max " << ms.back() << " ms\n";
+}
+
+int react(const std::string& vendor, int domain, int rounds) {
+    using namespace i2a;
+    mw::TransportConfig t;
+    t.vendor = vendor;
+    t.domain_id = domain;
+    const mw::QosSet qos = mw::QosSet::defaults();
+    mw::Participant world(t);
+    auto observations = world.create_writer<msg::Observation>(qos.for_topic(mw::MessageKind::Observation));
+    auto stops = world.create_writer<msg::StopEvent>(qos.for_topic(mw::MessageKind::StopEvent));
+    auto instructions = world.create_reader<msg::Instruction>(qos.for_topic(mw::MessageKind::Instruction));
+    mw::Participant gateway_participant(t);
+    planner::GatewayConfig cfg;
+    cfg.planner.agent_id = "probe";
+    cfg.planner.replay.entries = {{"Go left", std::nullopt, std::nullopt, ""}, {"Go right", std::nullopt, std::nullopt, ""}};
+    cfg.planner.replay.loop = true;
+    cfg.agents = {"probe"};
+    planner::Gateway gateway(gateway_participant, qos, cfg, std::make_unique<planner::ReplayPlanner>(cfg.planner));
+    gateway.start();
+    if (!instructions.wait_for_matched(1, std::chrono::seconds(20)) || !stops.wait_for_matched(1, std::chrono::seconds(20))) {
+        std::cerr << "no match\n";
+        return 1;
+    }
+    auto next = [&](std::uint64_t id) {
+        for (;;) {
+            while (auto i = instructions.take_one()) {
+                if (i->agent_id == "probe" && i->instruction_id == id) return true;
+            }
+            if (!instructions.wait_for_data(std::chrono::seconds(10))) return false;
+        }
+    };
+    msg::Observation o;
+    o.agent_id = "probe";
+    if (!observations.write(o) || !next(1)) return 1;
+    std::vector<double> ms;
+    for (int k = 1; k <= rounds; ++k) {
+        o.step = static_cast<std::uint64_t>(k);
+        (void)observations.write(o);
+        msg::StopEvent s;
+        s.agent_id = "probe";
+        s.instruction_id = static_cast<std::uint64_t>(k);
+        s.step = o.step;
+        const auto t0 = std::chrono::steady_clock::now();
+        if (!stops.write(s) || !next(static_cast<std::uint64_t>(k) + 1)) return 1;
+        ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+    }
+    print_stats(("stop event -> next instruction, " + vendor).c_str(), ms);
+    return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -87,7 +150,14 @@ int main(int argc, char** argv) {
     cost->add_option("--frames", frames);
     cost->add_option("--size", size);
     cost->add_option("--calls", calls);
+    std::string vendor = "cyclonedds";
+    int domain = 150, rounds = 200;
+    auto* reactc = app.add_subcommand("react", "measure stop event -> instruction over DDS");
+    reactc->add_option("--vendor", vendor);
+    reactc->add_option("--domain", domain);
+    reactc->add_option("--rounds", rounds);
     CLI11_PARSE(app, argc, argv);
+    if (*reactc) return react(vendor, domain, rounds);
     if (*doctor) {
         d.timeout = std::chrono::milliseconds(timeout_ms);
         return i2a::planner::run_doctor_planner(d, std::cout, std::cerr);
