@@ -1,4 +1,4 @@
-// Shared helpers of the controller tests: model sizes, perturbed weights and observation streams.
+// What the controller tests share: model sizes, perturbed weights and observation streams.
 #pragma once
 
 #include <cstdint>
