@@ -293,10 +293,9 @@ class Pass {
                     std::fill_n(dst, od, 0.0f);
                     continue;
                 }
-                for (std::size_t i = 0; i < od; ++i) {
-                    const float v = obs[b].features[i];
-                    dst[i] = std::copysign(std::log1p(std::fabs(v)), v);
-                }
+                // symlog(v) = sign(v) ln(1 + |v|), vectorised by Eigen.
+                const Eigen::Map<const Eigen::ArrayXf> v(obs[b].features, static_cast<Eigen::Index>(od));
+                Eigen::Map<Eigen::ArrayXf>(dst, static_cast<Eigen::Index>(od)) = v.sign() * v.abs().log1p();
             }
             const float* x = w_.x_sym.data();
             std::size_t xs = od;
