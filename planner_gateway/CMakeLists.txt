@@ -36,6 +36,7 @@ target_compile_definitions(i2a_planner_gateway PRIVATE
   I2A_PROMPTS_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}/prompts")
 i2a_target_warnings(i2a_planner_gateway)
 
+set_target_properties(i2a_planner_gateway PROPERTIES EXPORT_NAME planner_gateway)
 install(TARGETS i2a_planner_gateway EXPORT i2aTargets)
 install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(DIRECTORY prompts/ DESTINATION ${CMAKE_INSTALL_DATADIR}/i2a/prompts FILES_MATCHING PATTERN "*.md")
