@@ -43,5 +43,6 @@ add_library(i2a_controller)
 add_library(i2a::controller ALIAS i2a_controller)
 i2a_controller_add_sources(i2a_controller)
 
+set_target_properties(i2a_controller PROPERTIES EXPORT_NAME controller)
 install(TARGETS i2a_controller EXPORT i2aTargets)
 install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

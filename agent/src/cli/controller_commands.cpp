@@ -26,9 +26,11 @@ void add_controller_commands(CLI::App& bench_cmd, Action& action) {
     cmd->add_option("--seconds", f.options.seconds_per_row, "Seconds timed per row")->check(CLI::PositiveNumber)
         ->capture_default_str();
     cmd->add_option("--seed", f.options.seed, "Seed of weights and observations")->capture_default_str();
+    cmd->add_flag("--no-baseline", [](std::int64_t n) { f.options.eigen_baseline = n == 0; },
+                  "Skip the plain-Eigen reference rows");
     cmd->callback([&action] {
         action = [] {
-            const nlohmann::json result = bench::run_controller_bench(f.options, f.json ? &std::cerr : &std::cout);
+            const nlohmann::json result = bench::run_controller_bench(f.options, &std::cerr);
             if (f.json) {
                 std::cout << result.dump(2) << std::endl;
             } else {
