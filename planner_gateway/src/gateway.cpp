@@ -107,8 +107,8 @@ Gateway::Gateway(mw::Participant& participant, const mw::QosSet& qos, const Gate
     Impl* impl = impl_.get();
     m.engine = std::make_unique<PlannerEngine>(
         std::move(planner), std::move(e),
-        [impl](const msg::Instruction& i) { return static_cast<bool>(impl->instructions->write(i)); },
-        [impl](const msg::ChatMessage& c) {
+        [impl](msg::Instruction& i) { return static_cast<bool>(impl->instructions->write(i)); },
+        [impl](msg::ChatMessage& c) {
             const auto it = impl->chat_out.find(c.recipient);
             return it != impl->chat_out.end() && static_cast<bool>(it->second.write(c));
         });

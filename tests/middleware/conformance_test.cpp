@@ -43,12 +43,14 @@ TYPED_TEST(RoundTrip, EveryFieldSurvives) {
     ASSERT_TRUE(reader.wait_for_matched(1, 10s));
     ASSERT_TRUE(writer.wait_for_matched(1, 10s));
 
+    // Writes lend the sample's buffers to the vendor, so only non-const objects are written.
     const TypeParam first = full_sample<TypeParam>(1);
     const TypeParam second = full_sample<TypeParam>(2);
     TypeParam lent = first;  // write must leave the sample unchanged
     ASSERT_TRUE(writer.write(lent));
     expect_same(lent, first);
-    ASSERT_TRUE(writer.write(second));
+    TypeParam lent_second = second;
+    ASSERT_TRUE(writer.write(lent_second));
 
     std::vector<TypeParam> got;
     ASSERT_TRUE(eventually([&] {
@@ -72,7 +74,8 @@ TYPED_TEST(RoundTrip, EmptyFieldsSurvive) {
     ASSERT_TRUE(reader.wait_for_matched(1, 10s));
     ASSERT_TRUE(writer.wait_for_matched(1, 10s));
     const TypeParam empty{};
-    ASSERT_TRUE(writer.write(empty));
+    TypeParam lent = empty;
+    ASSERT_TRUE(writer.write(lent));
     ASSERT_TRUE(reader.wait_for_data(10s));
     TypeParam got = full_sample<TypeParam>(3);  // a full sample must be overwritten, not merged
     ASSERT_TRUE(reader.take_one(got));

@@ -43,7 +43,7 @@ protected:
 
         // The peer's reader may not have matched our writer yet (a writer can even believe it
         // matched a reader that rejected it): resend until the first echo proves the whole loop.
-        const T first = full_sample<T>(1);
+        T first = full_sample<T>(1);
         bool echoed = false;
         T got;
         for (int attempt = 0; attempt < 100 && !echoed; ++attempt) {
@@ -53,7 +53,7 @@ protected:
         ASSERT_TRUE(echoed) << "nothing came back";
         expect_same(got, first);
 
-        const T second = full_sample<T>(2);
+        T second = full_sample<T>(2);
         ASSERT_TRUE(writer.write(second));
         bool found = false;
         ASSERT_TRUE(eventually([&] {

@@ -57,10 +57,10 @@ public:
             DataWriterDeleter{publisher_.get()});
     }
 
-    WriteStatus write(const void* sample) noexcept override {
-        // The API contract (Writer<T>::write) is that the sample is the caller's, not defined
-        // const, and left alone during the call: its buffers are lent and returned.
-        auto& neutral = *const_cast<typename W::Neutral*>(static_cast<const typename W::Neutral*>(sample));
+    WriteStatus write(void* sample) noexcept override {
+        // The caller's buffers are lent for the call (the interface hands us a mutable sample
+        // for that reason) and given back below.
+        auto& neutral = *static_cast<typename W::Neutral*>(sample);
         // One generated object per call, so concurrent writes on this writer share nothing of ours;
         // constructing it allocates nothing (empty strings and vectors).
         typename W::Generated wire;

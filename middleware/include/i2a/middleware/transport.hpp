@@ -32,11 +32,12 @@ public:
     virtual ~WriterBackend() = default;
 
     /// Sends one sample. `sample` points at the neutral struct of the writer's kind; the size
-    /// limit has already been checked. The backend may lend the sample's buffers to the vendor
-    /// for the duration of the call but leaves the sample exactly as it was on return.
-    /// Allocates nothing in i2a code for vector and string payloads (they are lent, not copied).
-    /// Thread-safe for distinct samples. Returns Timeout or Error instead of throwing.
-    virtual WriteStatus write(const void* sample) noexcept = 0;
+    /// limit has already been checked. The backend may lend (move or swap) the sample's buffers to
+    /// the vendor for the duration of the call, which is why the pointer is not const, but leaves
+    /// the sample exactly as it was on return. Allocates nothing in i2a code for vector and string
+    /// payloads (they are lent, not copied). Thread-safe for distinct samples. Returns Timeout or
+    /// Error instead of throwing.
+    virtual WriteStatus write(void* sample) noexcept = 0;
 
     /// Blocks until every matched reliable reader acknowledged all samples written so far, or
     /// the timeout passes. Returns whether they did. Thread-safe.

@@ -26,11 +26,16 @@ public:
     ~Writer() = default;
 
     /// Sends `sample`. Returns TooLarge (sending nothing) when its serialised size bound exceeds
-    /// the profile's max_sample_bytes. Payload vectors and strings are lent to the vendor, not
-    /// copied: do not modify or read `sample` from another thread during the call (it is unchanged
-    /// when write returns), and do not pass an object defined `const`. Thread-safe for distinct
-    /// samples; never throws.
-    WriteResult write(const T& sample) noexcept;
+    /// the profile's max_sample_bytes. Payload vectors and strings are lent to the vendor for the
+    /// duration of the call instead of being copied — hence the non-const reference: the sample
+    /// is unchanged when write returns, but no other thread may use it meanwhile. Thread-safe for
+    /// distinct samples; never throws.
+    WriteResult write(T& sample) noexcept;
+    /// Sends a temporary (same as above).
+    WriteResult write(T&& sample) noexcept { return write(sample); }
+    /// Not available: write lends the sample's buffers, so it needs a sample it may touch. Copy a
+    /// const sample first.
+    WriteResult write(const T& sample) = delete;
 
     /// Blocks until this writer sees at least `count` matched readers. Across vendors a writer can
     /// count a reader that rejected it: barriers should wait on the reader side (Reader's

@@ -79,8 +79,10 @@ struct EngineOptions {
 /// Neither copyable nor movable.
 class PlannerEngine {
 public:
-    using InstructionSink = std::function<bool(const msg::Instruction&)>;
-    using ChatSink = std::function<bool(const msg::ChatMessage&)>;
+    /// Sinks take the message by non-const reference so that a DDS writer can lend its buffers
+    /// (Writer<T>::write); they must leave it as it was.
+    using InstructionSink = std::function<bool(msg::Instruction&)>;
+    using ChatSink = std::function<bool(msg::ChatMessage&)>;
 
     /// Throws i2a::Error when `planner` is null.
     PlannerEngine(std::unique_ptr<Planner> planner, EngineOptions options, InstructionSink instructions,
