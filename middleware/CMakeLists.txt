@@ -18,9 +18,11 @@ install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 
 # Adds a DDS backend: its sources are compiled as an object library (with the vendor's include
 # paths) and linked into i2a_middleware, and I2A_BACKEND_<NAME> tells backend_registry.cpp to
-# register it. Called from middleware/backends/<name>/CMakeLists.txt.
+# register it. TYPES names the backend's generated-types library: it is not exported, so its
+# objects enter i2a_middleware directly rather than as a link dependency the export would have
+# to name. Called from middleware/backends/<name>/CMakeLists.txt.
 function(i2a_add_backend name)
-  cmake_parse_arguments(ARG "" "" "SOURCES;LIBRARIES" ${ARGN})
+  cmake_parse_arguments(ARG "" "TYPES" "SOURCES;LIBRARIES" ${ARGN})
   string(TOUPPER ${name} upper)
   add_library(i2a_backend_${name} OBJECT ${ARG_SOURCES})
   target_include_directories(i2a_backend_${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
@@ -30,6 +32,11 @@ function(i2a_add_backend name)
   target_sources(i2a_middleware PRIVATE $<TARGET_OBJECTS:i2a_backend_${name}>)
   target_link_libraries(i2a_middleware PRIVATE ${ARG_LIBRARIES})
   target_compile_definitions(i2a_middleware PRIVATE I2A_BACKEND_${upper})
+  if(ARG_TYPES)
+    target_link_libraries(i2a_backend_${name} PRIVATE ${ARG_TYPES})
+    target_sources(i2a_middleware PRIVATE $<TARGET_OBJECTS:${ARG_TYPES}>)
+    add_dependencies(i2a_middleware ${ARG_TYPES})
+  endif()
   set_property(GLOBAL APPEND PROPERTY I2A_BACKENDS ${name})
 endfunction()
 

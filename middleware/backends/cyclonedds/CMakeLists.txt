@@ -13,8 +13,6 @@ i2a_add_backend(cyclonedds
     transport.cpp
     writer.cpp
   LIBRARIES
-    CycloneDDS::ddsc)
-target_link_libraries(i2a_backend_cyclonedds PRIVATE i2a_idl_cyclonedds)
-# i2a_middleware is exported; i2a_idl_cyclonedds is not, so the generated type descriptors enter
-# i2a_middleware as object files rather than as a link dependency the export would have to name.
-target_sources(i2a_middleware PRIVATE $<TARGET_OBJECTS:i2a_idl_cyclonedds>)
+    CycloneDDS::ddsc
+  TYPES
+    i2a_idl_cyclonedds)

@@ -25,8 +25,8 @@ add_custom_command(
   COMMENT "fastddsgen: Fast DDS types from idl/*.idl"
   VERBATIM)
 
-# Internal: neither installed nor exported. Its objects go into i2a_middleware directly (below), so
-# the exported package carries the code without naming this target.
+# Internal: neither installed nor exported (i2a_add_backend's TYPES puts its objects into
+# i2a_middleware).
 add_library(i2a_idl_fastdds STATIC ${i2a_fastdds_gen_sources})
 target_include_directories(i2a_idl_fastdds PUBLIC $<BUILD_INTERFACE:${i2a_fastdds_gen_root}>)
 target_link_libraries(i2a_idl_fastdds PUBLIC fastrtps fastcdr)
@@ -34,7 +34,5 @@ target_link_libraries(i2a_idl_fastdds PUBLIC fastrtps fastcdr)
 # ---- the backend ----
 i2a_add_backend(fastdds
   SOURCES participant.cpp qos.cpp writer.cpp reader.cpp
-  LIBRARIES fastrtps fastcdr tinyxml2::tinyxml2)
-target_link_libraries(i2a_backend_fastdds PRIVATE i2a_idl_fastdds)
-target_sources(i2a_middleware PRIVATE $<TARGET_OBJECTS:i2a_idl_fastdds>)
-add_dependencies(i2a_middleware i2a_idl_fastdds)
+  LIBRARIES fastrtps fastcdr tinyxml2::tinyxml2
+  TYPES i2a_idl_fastdds)
