@@ -47,15 +47,6 @@ std::optional<ChatOut> rule_message(const std::optional<std::string>& to, const 
     return ChatOut{*to, text};
 }
 
-const char* stop_cause_name(msg::StopCause c) {
-    switch (c) {
-        case msg::StopCause::Head: return "head";
-        case msg::StopCause::Timer: return "timer";
-        case msg::StopCause::Stuck: return "stuck";
-    }
-    return "unknown";
-}
-
 }  // namespace
 
 // ------------------------------------------------------------------------------------------ scripted
@@ -88,7 +79,7 @@ struct ScriptedPlanner::Impl {
         if (r.after_stop) {
             // Only a stop of the instruction in force counts: once a new one is issued it is history.
             if (!c.last_stop || c.last_stop->instruction_id != c.instruction_id) return false;
-            if (*r.after_stop != "any" && *r.after_stop != stop_cause_name(c.last_stop->cause)) return false;
+            if (*r.after_stop != "any" && *r.after_stop != msg::to_string(c.last_stop->cause)) return false;
         }
         if (r.inbox_contains) {
             bool found = false;

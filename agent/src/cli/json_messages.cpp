@@ -30,40 +30,10 @@ std::string base64(const std::vector<std::uint8_t>& data) {
 
 }  // namespace
 
-const char* to_string(msg::ImageEncoding e) noexcept {
-    switch (e) {
-        case msg::ImageEncoding::None: return "none";
-        case msg::ImageEncoding::Rgb8: return "rgb8";
-        case msg::ImageEncoding::Gray8: return "gray8";
-        case msg::ImageEncoding::Jpeg: return "jpeg";
-    }
-    return "?";
-}
-
-const char* to_string(msg::StopCause c) noexcept {
-    switch (c) {
-        case msg::StopCause::Head: return "head";
-        case msg::StopCause::Timer: return "timer";
-        case msg::StopCause::Stuck: return "stuck";
-    }
-    return "?";
-}
-
-const char* to_string(msg::AgentState s) noexcept {
-    switch (s) {
-        case msg::AgentState::Starting: return "starting";
-        case msg::AgentState::Running: return "running";
-        case msg::AgentState::Waiting: return "waiting";
-        case msg::AgentState::Stopped: return "stopped";
-        case msg::AgentState::Error: return "error";
-    }
-    return "?";
-}
-
 nlohmann::json to_json(const msg::Observation& m, bool with_data) {
     nlohmann::json j{{"agent_id", m.agent_id}, {"step", m.step},         {"stamp_ns", m.stamp_ns},
                      {"features", m.features}, {"reward", m.reward},     {"done", m.done},
-                     {"text_state", m.text_state}, {"image_encoding", to_string(m.image_encoding)}};
+                     {"text_state", m.text_state}, {"image_encoding", msg::to_string(m.image_encoding)}};
     if (m.image_encoding != msg::ImageEncoding::None || !m.image_data.empty()) {
         j["image_width"] = m.image_width;
         j["image_height"] = m.image_height;
@@ -92,7 +62,7 @@ nlohmann::json to_json(const msg::Instruction& m) {
 
 nlohmann::json to_json(const msg::StopEvent& m) {
     return {{"agent_id", m.agent_id}, {"instruction_id", m.instruction_id}, {"step", m.step},
-            {"p_stop", m.p_stop},     {"cause", to_string(m.cause)},        {"stamp_ns", m.stamp_ns}};
+            {"p_stop", m.p_stop},     {"cause", msg::to_string(m.cause)},        {"stamp_ns", m.stamp_ns}};
 }
 
 nlohmann::json to_json(const msg::ChatMessage& m) {
@@ -104,7 +74,7 @@ nlohmann::json to_json(const msg::AgentStatus& m) {
     nlohmann::json counters = nlohmann::json::object();
     for (const msg::Counter& c : m.counters) counters[c.name] = c.value;
     return {{"agent_id", m.agent_id},
-            {"state", to_string(m.state)},
+            {"state", msg::to_string(m.state)},
             {"step", m.step},
             {"stamp_ns", m.stamp_ns},
             {"counters", counters}};

@@ -15,8 +15,4 @@ nlohmann::json to_json(const msg::StopEvent& m);
 nlohmann::json to_json(const msg::ChatMessage& m);
 nlohmann::json to_json(const msg::AgentStatus& m);
 
-const char* to_string(msg::ImageEncoding e) noexcept;
-const char* to_string(msg::StopCause c) noexcept;
-const char* to_string(msg::AgentState s) noexcept;
-
 }  // namespace i2a::cli

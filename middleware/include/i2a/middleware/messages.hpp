@@ -101,6 +101,12 @@ struct AgentStatus {
     std::vector<Counter> counters;
 };
 
+/// Lower-case names as used in JSON and YAML: "none", "rgb8", "gray8", "jpeg"; "head", "timer",
+/// "stuck"; "starting", "running", "waiting", "stopped", "error".
+const char* to_string(ImageEncoding e) noexcept;
+const char* to_string(StopCause c) noexcept;
+const char* to_string(AgentState s) noexcept;
+
 }  // namespace i2a::msg
 
 namespace i2a::mw {
