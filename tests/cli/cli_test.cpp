@@ -149,6 +149,62 @@ TEST_F(Cli, EchoHonoursPartitions) {
     EXPECT_EQ(nlohmann::json::parse(line).at("text"), "for a");
 }
 
+TEST_F(Cli, PlannerRunsAsItsOwnProcess) {
+    const auto vendors = i2a::mw::compiled_vendors();
+    if (vendors.empty()) GTEST_SKIP();
+    // The planner process uses one vendor, this test (the "controller") the other when both exist.
+    const std::string planner_vendor = vendors.front();
+    const std::string here_vendor = vendors.back();
+    const int domain = domain_for("planner-process");
+    write_file("instructions.yaml", "instructions:\n  - Walk to the onion dispenser\n  - Pick up an onion\n");
+    const std::string scenario = write_file(
+        "scenario.yaml", "transport:\n  vendor: " + planner_vendor + "\n  domain: " + std::to_string(domain) +
+                             "\nagents:\n  - id: chef_0\n    planner: {kind: replay, file: instructions.yaml}\n");
+    i2a::bench::ChildProcess planner({I2A_CLI, "planner", scenario, "--agent", "chef_0"});
+
+    i2a::mw::TransportConfig t;
+    t.vendor = here_vendor;
+    t.domain_id = domain;
+    i2a::mw::Participant p(t);
+    auto instructions =
+        p.create_reader<i2a::msg::Instruction>(i2a::mw::default_qos(i2a::mw::MessageKind::Instruction));
+    auto observations =
+        p.create_writer<i2a::msg::Observation>(i2a::mw::default_qos(i2a::mw::MessageKind::Observation));
+    auto stops = p.create_writer<i2a::msg::StopEvent>(i2a::mw::default_qos(i2a::mw::MessageKind::StopEvent));
+    ASSERT_TRUE(observations.wait_for_matched(1, 30s)) << "the planner process never subscribed";
+
+    i2a::msg::Observation obs;
+    obs.agent_id = "chef_0";
+    obs.step = 1;
+    std::optional<i2a::msg::Instruction> got;
+    for (int i = 0; i < 100 && !got; ++i) {  // resend until the planner's reader has it
+        ASSERT_TRUE(observations.write(obs));
+        if (instructions.wait_for_data(200ms)) got = instructions.take_one();
+    }
+    ASSERT_TRUE(got.has_value()) << "no instruction came from the planner process";
+    EXPECT_EQ(got->agent_id, "chef_0");
+    EXPECT_EQ(got->instruction_id, 1u);
+    EXPECT_EQ(got->text, "Walk to the onion dispenser");
+
+    // The controller reports completion; the planner answers with the next instruction.
+    i2a::msg::StopEvent stop;
+    stop.agent_id = "chef_0";
+    stop.instruction_id = 1;
+    stop.step = 5;
+    stop.p_stop = 0.9f;
+    obs.step = 5;
+    ASSERT_TRUE(observations.write(obs));
+    ASSERT_TRUE(stops.write(stop));
+    got.reset();
+    for (int i = 0; i < 100 && !got; ++i) {
+        if (instructions.wait_for_data(200ms)) got = instructions.take_one();
+    }
+    ASSERT_TRUE(got.has_value()) << "no second instruction after the stop event";
+    EXPECT_EQ(got->instruction_id, 2u);
+    EXPECT_EQ(got->text, "Pick up an onion");
+    EXPECT_EQ(planner.terminate(10s), 0) << "i2a planner did not stop cleanly on SIGTERM";
+}
+
 // ---- bad input: one clear error, non-zero exit ----
 
 TEST_F(Cli, UnknownVendorNamesTheCompiledInOnes) {
