@@ -6,8 +6,10 @@ build_dir=${1:-build}
 i2a="$build_dir/agent/i2a"
 domain=${I2A_DEMO_DOMAIN:-42}
 
-vendors=$("$i2a" ping --vendor '?' 2>&1 | sed -n 's/.*compiled in: \(.*\))/\1/p' | tr -d ',')
-echo "== i2a $("$i2a" --version | cut -d' ' -f2): compiled-in DDS vendors: $vendors"
+version=$("$i2a" --version)  # "i2a 0.1.0 (DDS vendors: cyclonedds fastdds)"
+vendors=$(echo "$version" | sed -n 's/.*DDS vendors: *\(.*\))/\1/p')
+echo "== $version"
+echo "== ping -> pong round trips, 12 KiB samples, every vendor pairing, each side its own process"
 for ping in $vendors; do
   for pong in $vendors; do
     "$i2a" pong --vendor "$pong" --domain "$domain" --size 12KiB --quiet &

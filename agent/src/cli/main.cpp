@@ -5,6 +5,7 @@
 #include "commands.hpp"
 #include "i2a/core/error.hpp"
 #include "i2a/core/version.hpp"
+#include "i2a/middleware/backend_registry.hpp"
 
 namespace i2a::cli {
 
@@ -23,7 +24,9 @@ void on_signal(int) { i2a::cli::stop_requested().store(true); }
 
 int main(int argc, char** argv) {
     CLI::App app{"i2a — middleware for instructable agents: a slow planner instructs a fast controller over DDS"};
-    app.set_version_flag("--version", std::string("i2a ") + i2a::version_string);
+    std::string version = std::string("i2a ") + i2a::version_string + " (DDS vendors:";
+    for (const std::string& v : i2a::mw::compiled_vendors()) version += " " + v;
+    app.set_version_flag("--version", version + ")");
     app.require_subcommand(1);
     CLI::App* bench = app.add_subcommand("bench", "Benchmarks that print figures next to their reference");
     bench->require_subcommand(1);
