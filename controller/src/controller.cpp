@@ -101,23 +101,51 @@ void detail::softmax_mix_eigen(float* x, int groups, int classes, float unimix) 
 
 struct Controller::Workspace {
     std::size_t n = 0;
-    // Latent state per agent.
-    AlignedVector<float> h, z, a_prev, e_prev;
+    // Latent state per agent. The previous projected embedding ê_{t-1} enters the core only through
+    // hid_prev = instr.hid's term of it (Model::Impl::hid_term).
+    AlignedVector<float> h, z, a_prev, hid_prev;
     std::vector<detail::Rng> rng;
     std::vector<Track> track;
+    // Per agent, the terms of the conditioning embedding it used last (cond_key): valid as long as the
+    // embedding's bytes are the same, whatever its instruction id. cond_null: they are the null embedding's.
+    AlignedVector<float> cond_key, cond_hid, cond_post, cond_actor, cond_stop, cond_value;
+    std::vector<std::uint8_t> cond_null;
+    std::vector<std::uint8_t> hid_stale;  // hid_prev differs from cond_hid (after a reset or a new embedding)
     // Per-step flags.
     std::vector<std::uint8_t> valid, in_force, fresh;
     // Scratch.
     AlignedVector<std::uint32_t> words;
     AlignedVector<float> xscale;
     std::size_t words_stride = 0;
-    AlignedVector<float> e_in, ehat, x_sym, enc_a, enc_b, core_x, u_part, u, gates, h_new, post_in, post_h, logits,
+    AlignedVector<float> term_ehat, term_x3, x_sym, enc_a, enc_b, core_x, u, gates, h_new, post_in, post_h, logits,
         feat, actor_a, actor_b, stop_a, stop_b, value_a, value_b, actor_out, stop_out, value_out;
     AlignedVector<float> fmap_a, fmap_b, im2col;
 
     template <class T>
     static void size(AlignedVector<T>& v, std::size_t n) {
         v.assign(n, T{});
+    }
+
+    // Rows that Eigen reduces (softmax sums) start on a 64-byte boundary for every agent: its vectorised sums
+    // depend on the alignment, and an agent must get the same result in a batch as alone.
+    static std::size_t padded(int width) { return (static_cast<std::size_t>(width) + 15) / 16 * 16; }
+
+    // Agent b's slice of a per-agent array of `width` floats.
+    static float* at(AlignedVector<float>& v, std::size_t b, std::size_t width) { return v.data() + b * width; }
+
+    // Gives agent b the null embedding's terms (computed once by the model).
+    void use_null_terms(const Model::Impl& m, std::size_t b) {
+        auto put = [b](const AlignedVector<float>& from, AlignedVector<float>& to) {
+            std::copy(from.begin(), from.end(), at(to, b, from.size()));
+        };
+        put(m.null_embedding, cond_key);
+        put(m.null_hid, cond_hid);
+        put(m.null_post, cond_post);
+        put(m.null_actor, cond_actor);
+        put(m.null_stop, cond_stop);
+        put(m.null_value, cond_value);
+        cond_null[b] = 1;
+        hid_stale[b] = 1;
     }
 };
 
@@ -144,7 +172,18 @@ Controller::Controller(std::shared_ptr<const Model> model, const ControllerOptio
     Workspace::size(w.h, n * D);
     Workspace::size(w.z, n * hp.latent_dim());
     Workspace::size(w.a_prev, n * hp.action_input_dim());
-    Workspace::size(w.e_prev, n * H);
+    Workspace::size(w.hid_prev, n * D);
+    Workspace::size(w.cond_key, n * hp.embed_dim);
+    Workspace::size(w.cond_hid, n * D);
+    Workspace::size(w.cond_post, n * H);
+    for (auto* v : {&w.cond_actor, &w.cond_stop, &w.cond_value}) Workspace::size(*v, n * U);
+    w.cond_null.assign(n, 1);
+    w.hid_stale.assign(n, 1);
+    for (std::size_t b = 0; b < n; ++b) {
+        // Every agent starts from the null embedding's terms and the reset state.
+        w.use_null_terms(m, b);
+        std::copy(m.reset_hid.begin(), m.reset_hid.end(), Workspace::at(w.hid_prev, b, D));
+    }
     w.rng.resize(n);
     for (std::size_t i = 0; i < n; ++i) {
         std::uint64_t s = options.seed ^ (0x632be59bd9b4e019ULL * (i + 1));
@@ -157,24 +196,23 @@ Controller::Controller(std::shared_ptr<const Model> model, const ControllerOptio
     w.words_stride = static_cast<std::size_t>(m.max_ksteps);
     Workspace::size(w.words, std::max(n * w.words_stride, n * m.max_conv_words));
     Workspace::size(w.xscale, n * std::max(static_cast<std::size_t>(m.max_scale_stride), m.max_conv_scales));
-    Workspace::size(w.e_in, n * hp.embed_dim);
-    Workspace::size(w.ehat, n * H);
+    Workspace::size(w.term_ehat, H);
+    Workspace::size(w.term_x3, H);
     Workspace::size(w.x_sym, n * std::max(hp.obs_dim, 1));
     Workspace::size(w.enc_a, n * U);
     Workspace::size(w.enc_b, n * U);
-    Workspace::size(w.core_x, n * 4 * H);
-    Workspace::size(w.u_part, n * D);
+    Workspace::size(w.core_x, n * 3 * H);
     Workspace::size(w.u, n * D);
     Workspace::size(w.gates, n * 3 * D);
     Workspace::size(w.h_new, n * D);
-    Workspace::size(w.post_in, n * (D + T + H));
+    Workspace::size(w.post_in, n * (D + T));
     Workspace::size(w.post_h, n * H);
     Workspace::size(w.logits, n * hp.latent_dim());
-    Workspace::size(w.feat, n * hp.feature_dim());
+    Workspace::size(w.feat, n * (D + hp.latent_dim()));
     for (auto* v : {&w.actor_a, &w.actor_b, &w.stop_a, &w.stop_b, &w.value_a, &w.value_b}) Workspace::size(*v, n * U);
-    Workspace::size(w.actor_out, n * hp.actor_out_dim());
+    Workspace::size(w.actor_out, n * Workspace::padded(hp.actor_out_dim()));
     Workspace::size(w.stop_out, n);
-    Workspace::size(w.value_out, n * hp.value_bins);
+    Workspace::size(w.value_out, n * Workspace::padded(hp.value_bins));
     Workspace::size(w.fmap_a, n * m.max_fmap);
     Workspace::size(w.fmap_b, n * m.max_fmap);
     Workspace::size(w.im2col, n * m.max_conv_cols);
@@ -188,6 +226,10 @@ const float* Controller::deter_state(std::size_t agent) const noexcept {
     return agent < ws_->n ? ws_->h.data() + agent * model_->hparams().deter : nullptr;
 }
 
+const float* Controller::latent_state(std::size_t agent) const noexcept {
+    return agent < ws_->n ? ws_->z.data() + agent * model_->hparams().latent_dim() : nullptr;
+}
+
 void Controller::reset(std::size_t agent) noexcept {
     Workspace& w = *ws_;
     if (agent >= w.n) return;
@@ -198,7 +240,9 @@ void Controller::reset(std::size_t agent) noexcept {
     zero(w.h, hp.deter);
     zero(w.z, hp.latent_dim());
     zero(w.a_prev, hp.action_input_dim());
-    zero(w.e_prev, hp.hidden);
+    const auto& reset_hid = model_->impl().reset_hid;
+    std::copy(reset_hid.begin(), reset_hid.end(), Workspace::at(w.hid_prev, agent, hp.deter));
+    w.hid_stale[agent] = 1;
     w.track[agent] = Track{};
 }
 
@@ -231,33 +275,32 @@ class Pass {
     void prepare(const detail::DenseLayer& l, const float* x, std::size_t xs) {
         l.matrix.prepare(x, xs, n_, w_.words.data(), w_.words_stride, w_.xscale.data());
     }
-    // Multiplies the prepared input (which must have l's width and precision) and applies norm + SiLU.
-    void multiply(const detail::DenseLayer& l, float* y, std::size_t ys) {
-        l.matrix.multiply(w_.words.data(), w_.words_stride, w_.xscale.data(), n_, y, ys);
+    // Multiplies the prepared input (which must have l's width and precision), adds `add` (per agent, stride
+    // `as`) when given, and applies norm + SiLU.
+    void multiply(const detail::DenseLayer& l, float* y, std::size_t ys, const float* add = nullptr,
+                  std::size_t as = 0) {
+        l.matrix.multiply(w_.words.data(), w_.words_stride, w_.xscale.data(), n_, y, ys, add, as);
         if (l.norm()) {
             for (int b = 0; b < n_; ++b)
                 m_.norm_silu(y + b * ys, l.matrix.rows(), l.norm_scale.data(), detail::kNormEps);
         }
     }
 
-    // y = blocks(own slices of x) [+ shared(common)], then RMSNorm + SiLU when the layer has it.
+    // y = blocks(own slices of x) [+ add] [+ shared(common)], then RMSNorm + SiLU when the layer has it.
     void block(const detail::BlockLayer& l, const float* x, std::size_t xs, const float* common, std::size_t cs,
-               float* y, std::size_t ys) {
-        const bool shared = l.shared.rows() > 0;
-        float* own = shared ? w_.u_part.data() : y;  // with a shared part, blocks go to a scratch sum
-        const std::size_t os = shared ? static_cast<std::size_t>(l.shared.rows()) : ys;
+               float* y, std::size_t ys, const float* add = nullptr, std::size_t as = 0) {
         for (std::size_t g = 0; g < l.blocks.size(); ++g) {
             const auto& mat = l.blocks[g];
+            const std::size_t o = g * l.out_per_block;
             mat.prepare(x + g * l.in_per_block, xs, n_, w_.words.data(), w_.words_stride, w_.xscale.data());
-            mat.multiply(w_.words.data(), w_.words_stride, w_.xscale.data(), n_, own + g * l.out_per_block, os);
+            mat.multiply(w_.words.data(), w_.words_stride, w_.xscale.data(), n_, y + o, ys, add ? add + o : nullptr,
+                         as);
         }
         const int out = static_cast<int>(l.blocks.size()) * l.out_per_block;
-        if (shared) {
+        if (l.shared.rows() > 0) {
+            // The blocks' sums are the addend of the shared product, in place.
             l.shared.prepare(common, cs, n_, w_.words.data(), w_.words_stride, w_.xscale.data());
-            l.shared.multiply(w_.words.data(), w_.words_stride, w_.xscale.data(), n_, y, ys);
-            for (int b = 0; b < n_; ++b) {
-                Eigen::Map<Eigen::ArrayXf>(y + b * ys, out) += Eigen::Map<const Eigen::ArrayXf>(own + b * os, out);
-            }
+            l.shared.multiply(w_.words.data(), w_.words_stride, w_.xscale.data(), n_, y, ys, y, ys);
         }
         if (!l.norm_scale.empty()) {
             for (int b = 0; b < n_; ++b) m_.norm_silu(y + b * ys, out, l.norm_scale.data(), detail::kNormEps);
@@ -267,12 +310,12 @@ class Pass {
     // h_t = f(h_{t-1}, z_{t-1}, a_{t-1}, ê_{t-1}): DreamerV3's block GRU with a fourth input branch.
     void core() {
         const std::size_t D = hp_.deter, H = hp_.hidden, G = hp_.blocks, Dg = D / G;
-        dense(m_.dynin[0], w_.h.data(), D, w_.core_x.data(), 4 * H);
-        dense(m_.dynin[1], w_.z.data(), hp_.latent_dim(), w_.core_x.data() + H, 4 * H);
-        dense(m_.dynin[2], w_.a_prev.data(), hp_.action_input_dim(), w_.core_x.data() + 2 * H, 4 * H);
-        dense(m_.dynin[3], w_.e_prev.data(), H, w_.core_x.data() + 3 * H, 4 * H);
-        // Block g reads [h_{t-1}[g] | x]: its own slice of h and the branches x shared by all blocks.
-        block(m_.dynhid, w_.h.data(), D, w_.core_x.data(), 4 * H, w_.u.data(), D);
+        dense(m_.dynin[0], w_.h.data(), D, w_.core_x.data(), 3 * H);
+        dense(m_.dynin[1], w_.z.data(), hp_.latent_dim(), w_.core_x.data() + H, 3 * H);
+        dense(m_.dynin[2], w_.a_prev.data(), hp_.action_input_dim(), w_.core_x.data() + 2 * H, 3 * H);
+        // Block g reads [h_{t-1}[g] | x0 x1 x2 | N(dynin3(ê_{t-1}))]: its own slice of h, the branches shared by all
+        // blocks, and the instruction branch, whose product (with the bias) is the cached hid_prev.
+        block(m_.dynhid, w_.h.data(), D, w_.core_x.data(), 3 * H, w_.u.data(), D, w_.hid_prev.data(), D);
         block(m_.dyngru, w_.u.data(), D, nullptr, 0, w_.gates.data(), 3 * D);
         for (int b = 0; b < n_; ++b) {
             for (std::size_t g = 0; g < G; ++g) {
@@ -284,7 +327,7 @@ class Pass {
 
     // Encoder tokens into post_in[:, D : D + T].
     void encode(const Observation* obs) {
-        const std::size_t D = hp_.deter, H = hp_.hidden, T = hp_.token_dim(), pin = D + T + H;
+        const std::size_t D = hp_.deter, T = hp_.token_dim(), pin = D + T;
         if (hp_.obs_dim > 0) {
             const std::size_t od = hp_.obs_dim;
             for (int b = 0; b < n_; ++b) {
@@ -365,15 +408,15 @@ class Pass {
 
     // q(z_t | h_t, o_t, e_t), then z_t sampled (or its mode) into feat[:, D : D + S*C].
     void posterior() {
-        const std::size_t D = hp_.deter, H = hp_.hidden, T = hp_.token_dim(), pin = D + T + H, F = hp_.feature_dim();
+        const std::size_t D = hp_.deter, H = hp_.hidden, T = hp_.token_dim(), pin = D + T;
         const int S = hp_.stoch, C = hp_.classes, SC = S * C;
+        const std::size_t F = D + SC;
         for (int b = 0; b < n_; ++b) {
             std::memcpy(w_.post_in.data() + b * pin, w_.h_new.data() + b * D, D * sizeof(float));
-            std::memcpy(w_.post_in.data() + b * pin + D + T, w_.ehat.data() + b * H, H * sizeof(float));
             std::memcpy(w_.feat.data() + b * F, w_.h_new.data() + b * D, D * sizeof(float));
-            std::memcpy(w_.feat.data() + b * F + D + SC, w_.ehat.data() + b * H, H * sizeof(float));
         }
-        dense(m_.post0, w_.post_in.data(), pin, w_.post_h.data(), H);
+        prepare(m_.post0, w_.post_in.data(), pin);
+        multiply(m_.post0, w_.post_h.data(), H, w_.cond_post.data(), H);  // + the ê columns' cached term
         dense(m_.post_out, w_.post_h.data(), H, w_.logits.data(), SC);
         for (int b = 0; b < n_; ++b) {
             float* z = w_.feat.data() + b * F + D;
@@ -392,13 +435,14 @@ class Pass {
         }
     }
 
-    // Actor, stop and (optionally) value heads on feat = (h_t, z_t, ê_t).
+    // Actor, stop and (optionally) value heads on (h_t, z_t, ê_t): feat holds (h_t, z_t), the ê columns' products
+    // are the cached terms.
     void heads(bool with_value) {
-        const std::size_t F = hp_.feature_dim(), U = hp_.units;
+        const std::size_t F = hp_.deter + hp_.latent_dim(), U = hp_.units;
         prepare(m_.actor[0], w_.feat.data(), F);
-        multiply(m_.actor[0], w_.actor_a.data(), U);
-        multiply(m_.stop[0], w_.stop_a.data(), U);
-        if (with_value) multiply(m_.value[0], w_.value_a.data(), U);
+        multiply(m_.actor[0], w_.actor_a.data(), U, w_.cond_actor.data(), U);
+        multiply(m_.stop[0], w_.stop_a.data(), U, w_.cond_stop.data(), U);
+        if (with_value) multiply(m_.value[0], w_.value_a.data(), U, w_.cond_value.data(), U);
         auto mlp = [&](const std::vector<detail::DenseLayer>& layers, const detail::DenseLayer& out, float* a, float* b,
                        float* y, std::size_t ys) {
             for (std::size_t i = 1; i < layers.size(); ++i) {
@@ -407,17 +451,19 @@ class Pass {
             }
             dense(out, a, U, y, ys);
         };
-        mlp(m_.actor, m_.actor_out, w_.actor_a.data(), w_.actor_b.data(), w_.actor_out.data(), hp_.actor_out_dim());
+        mlp(m_.actor, m_.actor_out, w_.actor_a.data(), w_.actor_b.data(), w_.actor_out.data(),
+            Controller::Workspace::padded(hp_.actor_out_dim()));
         mlp(m_.stop, m_.stop_out, w_.stop_a.data(), w_.stop_b.data(), w_.stop_out.data(), 1);
         if (with_value) {
-            mlp(m_.value, m_.value_out, w_.value_a.data(), w_.value_b.data(), w_.value_out.data(), hp_.value_bins);
+            mlp(m_.value, m_.value_out, w_.value_a.data(), w_.value_b.data(), w_.value_out.data(),
+                Controller::Workspace::padded(hp_.value_bins));
         }
     }
 
     // The action of agent b from its actor output.
     void act(int b, Action& a) {
         const int Ad = hp_.discrete_actions, Ac = hp_.continuous_actions;
-        float* out = w_.actor_out.data() + b * hp_.actor_out_dim();
+        float* out = w_.actor_out.data() + b * Controller::Workspace::padded(hp_.actor_out_dim());
         if (Ad > 0) {
             if (o_.greedy) {
                 a.discrete = argmax(out, Ad);
@@ -438,7 +484,7 @@ class Pass {
 
     float value(int b) {
         const int n = hp_.value_bins;
-        float* p = w_.value_out.data() + b * n;
+        float* p = w_.value_out.data() + b * Controller::Workspace::padded(n);
         softmax(p, n, 1.0f);
         double e = 0.0;
         for (int i = 0; i < n; ++i) e += p[i] * (-20.0 + 40.0 * i / (n - 1));
@@ -453,7 +499,8 @@ class Pass {
     int n_;
 };
 
-StepStatus validate(const HyperParams& hp, const Observation& o, const Setpoint& sp) {
+// `embedding_checked`: the setpoint's embedding has the bytes of one that an earlier step accepted.
+StepStatus validate(const HyperParams& hp, const Observation& o, const Setpoint& sp, bool embedding_checked) {
     if (hp.obs_dim > 0) {
         if (o.features == nullptr || o.size != static_cast<std::size_t>(hp.obs_dim))
             return StepStatus::observation_size;
@@ -468,7 +515,7 @@ StepStatus validate(const HyperParams& hp, const Observation& o, const Setpoint&
     }
     if (sp.active) {
         if (sp.dim != static_cast<std::uint32_t>(hp.embed_dim)) return StepStatus::embedding_size;
-        if (!all_finite(sp.embedding.data(), sp.dim)) return StepStatus::embedding_not_finite;
+        if (!embedding_checked && !all_finite(sp.embedding.data(), sp.dim)) return StepStatus::embedding_not_finite;
     }
     return StepStatus::ok;
 }
@@ -483,24 +530,40 @@ StepStatus Controller::step_batch(const Observation* observations, const Setpoin
     }
     const Model::Impl& m = model_->impl();
     const HyperParams& hp = m.hp;
-    const std::size_t E = hp.embed_dim, H = hp.hidden, D = hp.deter, SC = hp.latent_dim(), F = hp.feature_dim();
+    const std::size_t E = hp.embed_dim, H = hp.hidden, U = hp.units, D = hp.deter, SC = hp.latent_dim(), F = D + SC;
+    const detail::TermScratch scratch{w.words.data(), w.xscale.data(), w.term_ehat.data(), w.term_x3.data()};
     StepStatus first = StepStatus::ok;
     for (std::size_t b = 0; b < w.n; ++b) {
         results[b] = StepResult{};
-        const StepStatus s = validate(hp, observations[b], setpoints[b]);
+        const Setpoint& sp = setpoints[b];
+        float* key = Workspace::at(w.cond_key, b, E);
+        // The same bytes as the embedding the agent's terms were computed from: checked then, and still cached.
+        const bool same_embedding =
+            sp.active && sp.dim == E && std::memcmp(sp.embedding.data(), key, E * sizeof(float)) == 0;
+        const StepStatus s = validate(hp, observations[b], sp, same_embedding);
         results[b].status = s;
         w.valid[b] = s == StepStatus::ok;
         if (s != StepStatus::ok && first == StepStatus::ok) first = s;
-        const Setpoint& sp = setpoints[b];
         const Track& t = w.track[b];
         w.fresh[b] = w.valid[b] && sp.active && (!t.have || t.id != sp.instruction_id);
         w.in_force[b] = w.valid[b] && sp.active && (w.fresh[b] || !t.completed);
-        const float* e = w.in_force[b] ? sp.embedding.data() : m.null_embedding.data();
-        std::memcpy(w.e_in.data() + b * E, e, E * sizeof(float));
+        if (!w.valid[b]) continue;
+        // Instruction work happens when an instruction arrives, not per step (DESIGN.md): the instruction layers
+        // run only when the agent's conditioning embedding changes; the null embedding's terms are the model's.
+        if (w.in_force[b] && !same_embedding) {
+            std::memcpy(key, sp.embedding.data(), E * sizeof(float));
+            m.instruction_terms(key, scratch,
+                                {Workspace::at(w.cond_hid, b, D), Workspace::at(w.cond_post, b, H),
+                                 Workspace::at(w.cond_actor, b, U), Workspace::at(w.cond_stop, b, U),
+                                 options_.compute_value ? Workspace::at(w.cond_value, b, U) : nullptr});
+            w.cond_null[b] = 0;
+            w.hid_stale[b] = 1;
+        } else if (!w.in_force[b] && !w.cond_null[b]) {
+            w.use_null_terms(m, b);
+        }
     }
 
     Pass pass(m, w, options_);
-    pass.dense(m.lang_proj, w.e_in.data(), E, w.ehat.data(), H);
     pass.core();
     pass.encode(observations);
     pass.posterior();
@@ -533,7 +596,11 @@ StepStatus Controller::step_batch(const Observation* observations, const Setpoin
         // Commit the new latent state.
         std::memcpy(w.h.data() + b * D, w.h_new.data() + b * D, D * sizeof(float));
         std::memcpy(w.z.data() + b * SC, w.feat.data() + b * F + D, SC * sizeof(float));
-        std::memcpy(w.e_prev.data() + b * H, w.ehat.data() + b * H, H * sizeof(float));
+        if (w.hid_stale[b]) {
+            // The next step's core reads this step's ê through its term.
+            std::memcpy(Workspace::at(w.hid_prev, b, D), Workspace::at(w.cond_hid, b, D), D * sizeof(float));
+            w.hid_stale[b] = 0;
+        }
         float* a = w.a_prev.data() + b * A;
         std::fill_n(a, A, 0.0f);
         if (Ad > 0) a[r.action.discrete] = 1.0f;

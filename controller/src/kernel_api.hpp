@@ -38,15 +38,18 @@ struct MatView {
     int ksteps;
 };
 
-/// y[b * ys + r] = sum_k W[r, k] x[b, k] (+ bias[r]) for r < rows, b < batch. `x` holds `xs` words per item,
-/// `xscale` int8_blocks(ksteps) dequantisation scales per item (int8 only).
-using MatmulFn = void (*)(const MatView& w, const std::uint32_t* x, std::size_t xs, const float* xscale, int batch,
-                          float* y, std::size_t ys);
+/// y[b * ys + r] = sum_k W[r, k] x[b, k] + bias[r] (+ add[b * as + r] when `add` is not null) for r < rows,
+/// b < batch. `x` holds `xs` words per item, `xscale` int8_blocks(ksteps) dequantisation scales per item (int8
+/// only). `add` may alias `y` (each output reads its own addend before it is written).
+using MatmulSig = void(const MatView& w, const std::uint32_t* x, std::size_t xs, const float* xscale, int batch,
+                       float* y, std::size_t ys, const float* add, std::size_t as);
+using MatmulFn = MatmulSig*;
 
 /// Converts `batch` rows of `cols` floats (stride `in_stride`) into activation words (stride `xs` words,
 /// ksteps = words per row, padding words neutral) and writes int8_blocks(ksteps) scales per row (int8 only).
-using PrepareFn = void (*)(const float* in, std::size_t in_stride, int cols, int batch, std::uint32_t* x,
-                           std::size_t xs, int ksteps, float* xscale);
+using PrepareSig = void(const float* in, std::size_t in_stride, int cols, int batch, std::uint32_t* x, std::size_t xs,
+                        int ksteps, float* xscale);
+using PrepareFn = PrepareSig*;
 
 /// In place: y = silu(rmsnorm(y) * scale) over n values (RMSNorm epsilon `eps`).
 using NormSiluFn = void (*)(float* y, int n, const float* scale, float eps);
@@ -57,26 +60,26 @@ using GruFn = void (*)(const float* gates, const float* h, float* out, int n);
 /// In place, for each of `groups` groups of `classes` logits: p = (1 - unimix) softmax(x) + unimix / classes.
 using SoftmaxMixFn = void (*)(float* x, int groups, int classes, float unimix);
 
-void matmul_f32_portable(const MatView&, const std::uint32_t*, std::size_t, const float*, int, float*, std::size_t);
-void matmul_bf16_portable(const MatView&, const std::uint32_t*, std::size_t, const float*, int, float*, std::size_t);
-void matmul_int8_portable(const MatView&, const std::uint32_t*, std::size_t, const float*, int, float*, std::size_t);
-void prepare_f32_portable(const float*, std::size_t, int, int, std::uint32_t*, std::size_t, int, float*);
-void prepare_bf16_portable(const float*, std::size_t, int, int, std::uint32_t*, std::size_t, int, float*);
-void prepare_int8_portable(const float*, std::size_t, int, int, std::uint32_t*, std::size_t, int, float*);
+MatmulSig matmul_f32_portable;
+MatmulSig matmul_bf16_portable;
+MatmulSig matmul_int8_portable;
+PrepareSig prepare_f32_portable;
+PrepareSig prepare_bf16_portable;
+PrepareSig prepare_int8_portable;
 
 #if defined(I2A_HAVE_AVX512_F32)
-void matmul_f32_avx512(const MatView&, const std::uint32_t*, std::size_t, const float*, int, float*, std::size_t);
+MatmulSig matmul_f32_avx512;
 void norm_silu_avx512(float* y, int n, const float* scale, float eps);
 void gru_avx512(const float* gates, const float* h, float* out, int n);
 void softmax_mix_avx512(float* x, int groups, int classes, float unimix);
 #endif
 #if defined(I2A_HAVE_AVX512_BF16)
-void matmul_bf16_avx512(const MatView&, const std::uint32_t*, std::size_t, const float*, int, float*, std::size_t);
-void prepare_bf16_avx512(const float*, std::size_t, int, int, std::uint32_t*, std::size_t, int, float*);
+MatmulSig matmul_bf16_avx512;
+PrepareSig prepare_bf16_avx512;
 #endif
 #if defined(I2A_HAVE_AVX512_INT8)
-void matmul_int8_avx512(const MatView&, const std::uint32_t*, std::size_t, const float*, int, float*, std::size_t);
-void prepare_int8_avx512(const float*, std::size_t, int, int, std::uint32_t*, std::size_t, int, float*);
+MatmulSig matmul_int8_avx512;
+PrepareSig prepare_int8_avx512;
 #endif
 
 }  // namespace i2a::controller::detail

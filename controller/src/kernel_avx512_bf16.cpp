@@ -26,8 +26,8 @@ struct OpBf16 {
 }  // namespace
 
 void matmul_bf16_avx512(const MatView& w, const std::uint32_t* x, std::size_t xs, const float* xscale, int batch,
-                        float* y, std::size_t ys) {
-    matmul_driver<OpBf16>(w, x, xs, xscale, batch, y, ys);
+                        float* y, std::size_t ys, const float* add, std::size_t as) {
+    matmul_driver<OpBf16>(w, x, xs, xscale, batch, y, ys, add, as);
 }
 
 void prepare_bf16_avx512(const float* in, std::size_t in_stride, int cols, int batch, std::uint32_t* x, std::size_t xs,

@@ -102,8 +102,8 @@ void softmax_mix_avx512(float* x, int groups, int classes, float unimix) {
 }
 
 void matmul_f32_avx512(const MatView& w, const std::uint32_t* x, std::size_t xs, const float* xscale, int batch,
-                       float* y, std::size_t ys) {
-    matmul_driver<OpF32>(w, x, xs, xscale, batch, y, ys);
+                       float* y, std::size_t ys, const float* add, std::size_t as) {
+    matmul_driver<OpF32>(w, x, xs, xscale, batch, y, ys, add, as);
 }
 
 }  // namespace i2a::controller::detail

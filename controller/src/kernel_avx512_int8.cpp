@@ -35,8 +35,8 @@ struct OpInt8 {
 }  // namespace
 
 void matmul_int8_avx512(const MatView& w, const std::uint32_t* x, std::size_t xs, const float* xscale, int batch,
-                        float* y, std::size_t ys) {
-    matmul_driver<OpInt8>(w, x, xs, xscale, batch, y, ys);
+                        float* y, std::size_t ys, const float* add, std::size_t as) {
+    matmul_driver<OpInt8>(w, x, xs, xscale, batch, y, ys, add, as);
 }
 
 namespace {

@@ -24,7 +24,7 @@ constexpr int kPrefetchBytes = 4096;
 // are folded into fp32 totals (blocked summation for fp32/bf16, per-block activation scales for int8).
 template <class Op, int P, int B>
 inline void micro(const MatView& w, int panel0, const std::uint32_t* x, std::size_t xs, const float* xscale, float* y,
-                  std::size_t ys) {
+                  std::size_t ys, const float* add, std::size_t as) {
     // Small register blocks (few panels, one item) also split k over U interleaved accumulator sets, so that
     // at least 8 independent chains cover the dot-product latency. Only where the sum is exact (int8):
     // floating-point results must not depend on how many agents share the pass.
@@ -86,7 +86,8 @@ inline void micro(const MatView& w, int panel0, const std::uint32_t* x, std::siz
         const __m512 bias = _mm512_load_ps(w.bias + row0);
 #pragma GCC unroll 8
         for (int b = 0; b < B; ++b) {
-            const __m512 v = _mm512_add_ps(Op::finish(_mm512_load_ps(total[p][b]), w, row0), bias);
+            __m512 v = _mm512_add_ps(Op::finish(_mm512_load_ps(total[p][b]), w, row0), bias);
+            if (add != nullptr) v = _mm512_add_ps(v, _mm512_maskz_loadu_ps(mask, add + b * as + row0));
             _mm512_mask_storeu_ps(y + b * ys + row0, mask, v);
         }
     }
@@ -97,46 +98,46 @@ inline void micro(const MatView& w, int panel0, const std::uint32_t* x, std::siz
 // weight vectors stay within the 32 registers.
 template <class Op, int B>
 inline void panels_loop(const MatView& w, int p_begin, int p_end, const std::uint32_t* x, std::size_t xs,
-                        const float* xscale, float* y, std::size_t ys) {
+                        const float* xscale, float* y, std::size_t ys, const float* add, std::size_t as) {
     constexpr int P = B <= 2 ? 8 : (B <= 4 ? 4 : 2);
     int p = p_begin;
-    for (; p + P <= p_end; p += P) micro<Op, P, B>(w, p, x, xs, xscale, y, ys);
+    for (; p + P <= p_end; p += P) micro<Op, P, B>(w, p, x, xs, xscale, y, ys, add, as);
     if constexpr (P > 4) {
-        for (; p + 4 <= p_end; p += 4) micro<Op, 4, B>(w, p, x, xs, xscale, y, ys);
+        for (; p + 4 <= p_end; p += 4) micro<Op, 4, B>(w, p, x, xs, xscale, y, ys, add, as);
     }
     if constexpr (P > 2) {
-        for (; p + 2 <= p_end; p += 2) micro<Op, 2, B>(w, p, x, xs, xscale, y, ys);
+        for (; p + 2 <= p_end; p += 2) micro<Op, 2, B>(w, p, x, xs, xscale, y, ys, add, as);
     }
-    for (; p < p_end; ++p) micro<Op, 1, B>(w, p, x, xs, xscale, y, ys);
+    for (; p < p_end; ++p) micro<Op, 1, B>(w, p, x, xs, xscale, y, ys, add, as);
 }
 
 template <class Op>
 inline void chunk(const MatView& w, int p_begin, int p_end, const std::uint32_t* x, std::size_t xs, const float* xscale,
-                  int batch, float* y, std::size_t ys) {
+                  int batch, float* y, std::size_t ys, const float* add, std::size_t as) {
     switch (batch) {
         case 1:
-            panels_loop<Op, 1>(w, p_begin, p_end, x, xs, xscale, y, ys);
+            panels_loop<Op, 1>(w, p_begin, p_end, x, xs, xscale, y, ys, add, as);
             break;
         case 2:
-            panels_loop<Op, 2>(w, p_begin, p_end, x, xs, xscale, y, ys);
+            panels_loop<Op, 2>(w, p_begin, p_end, x, xs, xscale, y, ys, add, as);
             break;
         case 3:
-            panels_loop<Op, 3>(w, p_begin, p_end, x, xs, xscale, y, ys);
+            panels_loop<Op, 3>(w, p_begin, p_end, x, xs, xscale, y, ys, add, as);
             break;
         case 4:
-            panels_loop<Op, 4>(w, p_begin, p_end, x, xs, xscale, y, ys);
+            panels_loop<Op, 4>(w, p_begin, p_end, x, xs, xscale, y, ys, add, as);
             break;
         case 5:
-            panels_loop<Op, 5>(w, p_begin, p_end, x, xs, xscale, y, ys);
+            panels_loop<Op, 5>(w, p_begin, p_end, x, xs, xscale, y, ys, add, as);
             break;
         case 6:
-            panels_loop<Op, 6>(w, p_begin, p_end, x, xs, xscale, y, ys);
+            panels_loop<Op, 6>(w, p_begin, p_end, x, xs, xscale, y, ys, add, as);
             break;
         case 7:
-            panels_loop<Op, 7>(w, p_begin, p_end, x, xs, xscale, y, ys);
+            panels_loop<Op, 7>(w, p_begin, p_end, x, xs, xscale, y, ys, add, as);
             break;
         default:
-            panels_loop<Op, 8>(w, p_begin, p_end, x, xs, xscale, y, ys);
+            panels_loop<Op, 8>(w, p_begin, p_end, x, xs, xscale, y, ys, add, as);
             break;
     }
 }
@@ -145,9 +146,9 @@ inline void chunk(const MatView& w, int p_begin, int p_end, const std::uint32_t*
 // L1/L2) every chunk of 8 items, so the weights still come from memory once.
 template <class Op>
 inline void matmul_driver(const MatView& w, const std::uint32_t* x, std::size_t xs, const float* xscale, int batch,
-                          float* y, std::size_t ys) {
+                          float* y, std::size_t ys, const float* add, std::size_t as) {
     if (batch <= 8) {
-        chunk<Op>(w, 0, w.panels, x, xs, xscale, batch, y, ys);
+        chunk<Op>(w, 0, w.panels, x, xs, xscale, batch, y, ys, add, as);
         return;
     }
     for (int p = 0; p < w.panels; p += 2) {
@@ -155,7 +156,7 @@ inline void matmul_driver(const MatView& w, const std::uint32_t* x, std::size_t 
         for (int b = 0; b < batch; b += 8) {
             const int n = batch - b < 8 ? batch - b : 8;
             const float* sc = xscale ? xscale + static_cast<std::size_t>(b) * Op::scales_per_item(w.ksteps) : nullptr;
-            chunk<Op>(w, p, p_end, x + b * xs, xs, sc, n, y + b * ys, ys);
+            chunk<Op>(w, p, p_end, x + b * xs, xs, sc, n, y + b * ys, ys, add ? add + b * as : nullptr, as);
         }
     }
 }

@@ -63,7 +63,7 @@ namespace {
 // The same blocked structure as the AVX-512 kernel: per block, a partial sum per row, folded into an fp32 total.
 template <class Acc, class Dot, class Fold, class Finish>
 void portable_matmul(const MatView& w, const std::uint32_t* x, std::size_t xs, int block, int batch, float* y,
-                     std::size_t ys, Dot dot, Fold fold, Finish finish) {
+                     std::size_t ys, const float* add, std::size_t as, Dot dot, Fold fold, Finish finish) {
     const int nblocks = (w.ksteps + block - 1) / block;
     for (int p = 0; p < w.panels; ++p) {
         const std::uint8_t* panel = w.data + static_cast<std::size_t>(p) * w.ksteps * 64;
@@ -77,7 +77,10 @@ void portable_matmul(const MatView& w, const std::uint32_t* x, std::size_t xs, i
                     dot(part, panel + k * 64, x[b * xs + k]);
                 for (int i = 0; i < 16; ++i) total[i] = fold(total[i], part[i], p, j, nblocks, b, i);
             }
-            for (int i = 0; i < n; ++i) y[b * ys + row0 + i] = finish(total[i], row0 + i) + w.bias[row0 + i];
+            for (int i = 0; i < n; ++i) {
+                const float v = finish(total[i], row0 + i) + w.bias[row0 + i];
+                y[b * ys + row0 + i] = add != nullptr ? v + add[b * as + row0 + i] : v;
+            }
         }
     }
 }
@@ -88,9 +91,9 @@ float identity_finish(float total, int) { return total; }
 }  // namespace
 
 void matmul_f32_portable(const MatView& w, const std::uint32_t* x, std::size_t xs, const float*, int batch, float* y,
-                         std::size_t ys) {
+                         std::size_t ys, const float* add, std::size_t as) {
     portable_matmul<float>(
-        w, x, xs, kAccumulateBlock, batch, y, ys,
+        w, x, xs, kAccumulateBlock, batch, y, ys, add, as,
         [](float* acc, const std::uint8_t* wk, std::uint32_t word) {
             float xv;
             std::memcpy(&xv, &word, 4);
@@ -102,9 +105,9 @@ void matmul_f32_portable(const MatView& w, const std::uint32_t* x, std::size_t x
 }
 
 void matmul_bf16_portable(const MatView& w, const std::uint32_t* x, std::size_t xs, const float*, int batch, float* y,
-                          std::size_t ys) {
+                          std::size_t ys, const float* add, std::size_t as) {
     portable_matmul<float>(
-        w, x, xs, kAccumulateBlock, batch, y, ys,
+        w, x, xs, kAccumulateBlock, batch, y, ys, add, as,
         [](float* acc, const std::uint8_t* wk, std::uint32_t word) {
             const float x0 = from_bf16(static_cast<std::uint16_t>(word & 0xffff));
             const float x1 = from_bf16(static_cast<std::uint16_t>(word >> 16));
@@ -116,9 +119,9 @@ void matmul_bf16_portable(const MatView& w, const std::uint32_t* x, std::size_t 
 }
 
 void matmul_int8_portable(const MatView& w, const std::uint32_t* x, std::size_t xs, const float* xscale, int batch,
-                          float* y, std::size_t ys) {
+                          float* y, std::size_t ys, const float* add, std::size_t as) {
     portable_matmul<std::int32_t>(
-        w, x, xs, kInt8Block, batch, y, ys,
+        w, x, xs, kInt8Block, batch, y, ys, add, as,
         [](std::int32_t* acc, const std::uint8_t* wk, std::uint32_t word) {
             std::int32_t xq[4];
             for (int j = 0; j < 4; ++j) xq[j] = static_cast<std::int32_t>((word >> (8 * j)) & 0xff);

@@ -78,10 +78,10 @@ class PackedMatrix {
                  float* xscale) const noexcept {
         prepare_(in, in_stride, cols_, batch, x, xs, ksteps_, xscale);
     }
-    /// y = W x + b for `batch` prepared rows.
-    void multiply(const std::uint32_t* x, std::size_t xs, const float* xscale, int batch, float* y,
-                  std::size_t ys) const noexcept {
-        matmul_(view(), x, xs, xscale, batch, y, ys);
+    /// y = W x + b (+ add, `as` floats per row, when not null; it may alias y) for `batch` prepared rows.
+    void multiply(const std::uint32_t* x, std::size_t xs, const float* xscale, int batch, float* y, std::size_t ys,
+                  const float* add = nullptr, std::size_t as = 0) const noexcept {
+        matmul_(view(), x, xs, xscale, batch, y, ys, add, as);
     }
 
   private:

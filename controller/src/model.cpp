@@ -53,34 +53,44 @@ struct Packer {
         return l.norm ? copy_of(w.at(l.name + ".norm.scale")) : AlignedVector<float>{};
     }
 
-    DenseLayer dense(const detail::LayerSpec& l) {
+    // Columns [c0, c1) of a dense layer's weight; its bias when `with_bias`.
+    PackedMatrix columns(const detail::LayerSpec& l, int c0, int c1, bool with_bias) {
         const Tensor& weight = w.at(l.name + ".weight");
-        DenseLayer d{PackedMatrix(weight.data.data(), l.out, l.in, static_cast<std::size_t>(l.in),
-                                  w.at(l.name + ".bias").data.data(), options.precision, options.allow_simd),
-                     norm_of(l)};
-        track(d.matrix);
-        return d;
+        PackedMatrix m(weight.data.data() + c0, l.out, c1 - c0, static_cast<std::size_t>(l.in),
+                       with_bias ? w.at(l.name + ".bias").data.data() : nullptr, options.precision, options.allow_simd);
+        track(m);
+        return m;
     }
 
-    // `shared_in`: trailing input columns common to all blocks (packed once as a dense matrix).
-    BlockLayer block(const detail::LayerSpec& l, int shared_in) {
+    DenseLayer dense(const detail::LayerSpec& l) { return DenseLayer{columns(l, 0, l.in, true), norm_of(l)}; }
+
+    // A layer whose input ends with `tail` columns that only the conditioning embedding feeds: the step keeps
+    // the other columns (no bias: the cached term carries it), `tail_part` receives the tail with the bias.
+    DenseLayer dense_without_tail(const detail::LayerSpec& l, int tail, PackedMatrix& tail_part) {
+        tail_part = columns(l, l.in - tail, l.in, true);
+        return DenseLayer{columns(l, 0, l.in - tail, false), norm_of(l)};
+    }
+
+    // Block g reads [own slice (own_in) | shared (shared_in) | rest]: the blocks keep their own columns, the
+    // shared columns common to all blocks are packed as one dense matrix; `rest` columns are not packed here.
+    BlockLayer block(const detail::LayerSpec& l, int own_in, int shared_in, bool with_bias) {
         BlockLayer b;
-        const int in_g = l.in / l.groups;  // columns of one block in the tensor: own slice, then shared
-        b.in_per_block = in_g - shared_in;
+        const int in_g = l.in / l.groups;  // columns of one block in the tensor
+        b.in_per_block = own_in;
         b.out_per_block = l.out / l.groups;
         const Tensor& weight = w.at(l.name + ".weight");
-        const Tensor& bias = w.at(l.name + ".bias");
+        const float* bias = with_bias ? w.at(l.name + ".bias").data.data() : nullptr;
         const auto stride = static_cast<std::size_t>(in_g);  // blocks are contiguous: one row stride for all
         for (int g = 0; g < l.groups; ++g) {
             const std::size_t offset = static_cast<std::size_t>(g) * b.out_per_block * in_g;
-            b.blocks.emplace_back(weight.data.data() + offset, b.out_per_block, b.in_per_block, stride,
-                                  shared_in > 0 ? nullptr : bias.data.data() + g * b.out_per_block, options.precision,
-                                  options.allow_simd);
+            b.blocks.emplace_back(weight.data.data() + offset, b.out_per_block, own_in, stride,
+                                  shared_in > 0 || bias == nullptr ? nullptr : bias + g * b.out_per_block,
+                                  options.precision, options.allow_simd);
             track(b.blocks.back());
         }
         if (shared_in > 0) {
-            b.shared = PackedMatrix(weight.data.data() + b.in_per_block, l.out, shared_in, stride, bias.data.data(),
-                                    options.precision, options.allow_simd);
+            b.shared = PackedMatrix(weight.data.data() + own_in, l.out, shared_in, stride, bias, options.precision,
+                                    options.allow_simd);
             track(b.shared);
         }
         b.norm_scale = norm_of(l);
@@ -115,14 +125,17 @@ std::shared_ptr<const Model> Model::create(const HyperParams& hp, const Weights&
     Packer pk{weights, options};
     int img_w = hp.image_width, img_h = hp.image_height;
     Impl& m = *impl;
-    const std::map<std::string, DenseLayer*> single = {{"lang.proj", &m.lang_proj},    {"rssm.dynin0", &m.dynin[0]},
-                                                       {"rssm.dynin1", &m.dynin[1]},   {"rssm.dynin2", &m.dynin[2]},
-                                                       {"rssm.dynin3", &m.dynin[3]},   {"rssm.post.0", &m.post0},
-                                                       {"rssm.post.out", &m.post_out}, {"actor.out", &m.actor_out},
-                                                       {"stop.out", &m.stop_out},      {"value.out", &m.value_out}};
-    const std::map<std::string, BlockLayer*> blocks = {{"rssm.dynhid", &m.dynhid}, {"rssm.dyngru", &m.dyngru}};
+    const std::map<std::string, DenseLayer*> single = {
+        {"lang.proj", &m.instr.lang_proj}, {"rssm.dynin0", &m.dynin[0]},     {"rssm.dynin1", &m.dynin[1]},
+        {"rssm.dynin2", &m.dynin[2]},      {"rssm.dynin3", &m.instr.dynin3}, {"rssm.post.out", &m.post_out},
+        {"actor.out", &m.actor_out},       {"stop.out", &m.stop_out},        {"value.out", &m.value_out}};
+    // Layers whose last `hidden` input columns are ê: split into the per-step part and the instruction part.
+    const std::map<std::string, std::pair<DenseLayer*, PackedMatrix*>> conditioned = {
+        {"rssm.post.0", {&m.post0, &m.instr.post}}};
     const std::pair<const char*, std::vector<DenseLayer>*> stacks[] = {
         {"enc.mlp.", &m.enc}, {"actor.", &m.actor}, {"stop.", &m.stop}, {"value.", &m.value}};
+    const std::map<std::string, PackedMatrix*> first_of_stack = {
+        {"actor.0", &m.instr.actor}, {"stop.0", &m.instr.stop}, {"value.0", &m.instr.value}};
     for (const auto& l : detail::model_layers(hp)) {
         const std::string& n = l.name;
         if (l.kind == detail::LayerKind::conv) {
@@ -138,19 +151,36 @@ std::shared_ptr<const Model> Model::create(const HyperParams& hp, const Weights&
             img_h /= 2;
             continue;
         }
-        if (l.kind == detail::LayerKind::block) {
-            // dynhid blocks read [h_g | x] with x = the four input branches (4H) shared by all blocks.
-            *blocks.at(n) = pk.block(l, n == "rssm.dynhid" ? 4 * hp.hidden : 0);
+        if (n == "rssm.dynhid") {
+            // Block g reads [h_g | x0 | x1 | x2 | x3]: x0..x2 (3H) are shared by all blocks, x3 = N(dynin3(ê))
+            // only changes with the embedding, so its columns (and the bias) go to the instruction part.
+            const int own = hp.deter / hp.blocks, H = hp.hidden;
+            m.dynhid = pk.block(l, own, 3 * H, false);
+            const Tensor& weight = weights.at(n + ".weight");
+            m.instr.hid =
+                PackedMatrix(weight.data.data() + own + 3 * H, l.out, H, static_cast<std::size_t>(own + 4 * H),
+                             weights.at(n + ".bias").data.data(), options.precision, options.allow_simd);
+            pk.track(m.instr.hid);
+            continue;
+        }
+        if (n == "rssm.dyngru") {
+            m.dyngru = pk.block(l, l.in / l.groups, 0, true);
             continue;
         }
         if (const auto it = single.find(n); it != single.end()) {
             *it->second = pk.dense(l);
             continue;
         }
+        if (const auto it = conditioned.find(n); it != conditioned.end()) {
+            *it->second.first = pk.dense_without_tail(l, hp.hidden, *it->second.second);
+            continue;
+        }
         bool placed = false;
         for (const auto& [prefix, stack] : stacks) {
             if (n.rfind(prefix, 0) == 0) {
-                stack->push_back(pk.dense(l));
+                const auto first = first_of_stack.find(n);
+                stack->push_back(first != first_of_stack.end() ? pk.dense_without_tail(l, hp.hidden, *first->second)
+                                                               : pk.dense(l));
                 placed = true;
                 break;
             }
@@ -159,7 +189,7 @@ std::shared_ptr<const Model> Model::create(const HyperParams& hp, const Weights&
     }
     impl->max_ksteps = pk.max_ksteps;
     impl->max_scale_stride = pk.max_scale_stride;
-    const bool simd = impl->lang_proj.matrix.simd();
+    const bool simd = impl->instr.lang_proj.matrix.simd();
     impl->norm_silu = detail::norm_silu_eigen;
     impl->gru = detail::gru_eigen;
     impl->softmax_mix = detail::softmax_mix_eigen;
@@ -174,7 +204,48 @@ std::shared_ptr<const Model> Model::create(const HyperParams& hp, const Weights&
                                 : options.precision == Precision::bf16 ? "avx512-bf16"
                                                                        : "avx512-fma")
                              : "portable";
+    // The terms every agent starts from: the null embedding's, and the reset state's (ê_{t-1} = 0).
+    const std::size_t D = hp.deter, H = hp.hidden, U = hp.units;
+    AlignedVector<std::uint32_t> words(static_cast<std::size_t>(m.max_ksteps));
+    AlignedVector<float> xscale(static_cast<std::size_t>(m.max_scale_stride)), ehat(H, 0.0f), x3(H);
+    const detail::TermScratch scratch{words.data(), xscale.data(), ehat.data(), x3.data()};
+    m.null_hid.assign(D, 0.0f);
+    m.null_post.assign(H, 0.0f);
+    m.null_actor.assign(U, 0.0f);
+    m.null_stop.assign(U, 0.0f);
+    m.null_value.assign(U, 0.0f);
+    m.reset_hid.assign(D, 0.0f);
+    m.hid_term(ehat.data(), scratch, m.reset_hid.data());
+    m.instruction_terms(
+        m.null_embedding.data(), scratch,
+        {m.null_hid.data(), m.null_post.data(), m.null_actor.data(), m.null_stop.data(), m.null_value.data()});
     return std::shared_ptr<const Model>(new Model(std::move(impl)));
+}
+
+void Model::Impl::hid_term(const float* e_hat, const detail::TermScratch& s, float* hid) const {
+    const PackedMatrix& d3 = instr.dynin3.matrix;
+    d3.prepare(e_hat, d3.cols(), 1, s.words, d3.ksteps(), s.xscale);
+    d3.multiply(s.words, d3.ksteps(), s.xscale, 1, s.x3, d3.rows());
+    norm_silu(s.x3, d3.rows(), instr.dynin3.norm_scale.data(), detail::kNormEps);
+    instr.hid.prepare(s.x3, instr.hid.cols(), 1, s.words, instr.hid.ksteps(), s.xscale);
+    instr.hid.multiply(s.words, instr.hid.ksteps(), s.xscale, 1, hid, instr.hid.rows());
+}
+
+void Model::Impl::instruction_terms(const float* e, const detail::TermScratch& s,
+                                    const detail::InstructionTerms& out) const {
+    const PackedMatrix& lang = instr.lang_proj.matrix;
+    lang.prepare(e, lang.cols(), 1, s.words, lang.ksteps(), s.xscale);
+    lang.multiply(s.words, lang.ksteps(), s.xscale, 1, s.ehat, lang.rows());
+    hid_term(s.ehat, s, out.hid);
+    // post, actor, stop and value read ê through matrices of the same width and precision: one conversion.
+    instr.post.prepare(s.ehat, instr.post.cols(), 1, s.words, instr.post.ksteps(), s.xscale);
+    const auto apply = [&s](const PackedMatrix& mat, float* y) {
+        if (y != nullptr) mat.multiply(s.words, mat.ksteps(), s.xscale, 1, y, mat.rows());
+    };
+    apply(instr.post, out.post);
+    apply(instr.actor, out.actor);
+    apply(instr.stop, out.stop);
+    apply(instr.value, out.value);
 }
 
 const HyperParams& Model::hparams() const noexcept { return impl_->hp; }
@@ -195,7 +266,7 @@ void for_each_step_matrix(const Model::Impl& m, bool with_value, F f) {
         for (const auto& b : l.blocks) f(b, std::size_t{0}, 1u);
         f(l.shared, l.norm_scale.size(), 1u);
     };
-    dense(m.lang_proj);
+    // Not the instruction layers (m.instr): a step does not read them (they run when an embedding changes).
     stack(m.enc);
     for (const auto& c : m.cnn) f(c.matrix, c.norm_scale.size(), static_cast<unsigned>(c.out_width() * c.out_height()));
     for (const auto& l : m.dynin) dense(l);

@@ -52,6 +52,43 @@ struct ConvLayer {
 
 }  // namespace i2a::controller::detail
 
+namespace i2a::controller::detail {
+
+/// The parts of the model that read only the conditioning embedding e (paper eq. 1: ê = W_lang e + b, and
+/// N(dynin3(ê)), the core's fourth input branch). Everything they produce is constant while an agent's
+/// embedding is, so a Controller runs them when the embedding changes, not at every step, and the step reads
+/// none of these weights.
+struct InstructionLayers {
+    DenseLayer lang_proj;  ///< e -> ê
+    DenseLayer dynin3;     ///< ê -> N(dynin3(ê))
+    PackedMatrix hid;      ///< rssm.dynhid columns of the dynin3 branch [D x H], with the dynhid bias
+    PackedMatrix post;     ///< rssm.post.0 columns of ê [H x H], with its bias
+    PackedMatrix actor;    ///< actor.0 columns of ê [U x H], with its bias
+    PackedMatrix stop;     ///< stop.0 columns of ê, with its bias
+    PackedMatrix value;    ///< value.0 columns of ê, with its bias
+};
+
+/// What one conditioning embedding adds to a step: each layer's ê (or N(dynin3(ê))) columns times that input,
+/// plus the layer's bias. Views of caller memory; `value` may be null (no value head).
+struct InstructionTerms {
+    float* hid;    ///< [D], added to rssm.dynhid at the step after the one ê conditions (the core reads ê_{t-1})
+    float* post;   ///< [H], added to rssm.post.0
+    float* actor;  ///< [U], added to actor.0
+    float* stop;   ///< [U], added to stop.0
+    float* value;  ///< [U], added to value.0
+};
+
+/// Scratch memory for computing one agent's terms: activation words and scales for the widest instruction
+/// layer, and two vectors of `hidden` floats.
+struct TermScratch {
+    std::uint32_t* words;
+    float* xscale;
+    float* ehat;
+    float* x3;
+};
+
+}  // namespace i2a::controller::detail
+
 namespace i2a::controller {
 
 struct Model::Impl {
@@ -62,17 +99,21 @@ struct Model::Impl {
     detail::GruFn gru = nullptr;
     detail::SoftmaxMixFn softmax_mix = nullptr;
     detail::AlignedVector<float> null_embedding;
-    detail::DenseLayer lang_proj;
     std::vector<detail::DenseLayer> enc;
     std::vector<detail::ConvLayer> cnn;
-    detail::DenseLayer dynin[4];  ///< from h, z, previous action, previous projected embedding
-    detail::BlockLayer dynhid;
+    detail::DenseLayer dynin[3];  ///< from h, z and the previous action (the fourth branch is in `instr`)
+    detail::BlockLayer dynhid;    ///< own slices of h and the first three branches; bias in instr.hid
     detail::BlockLayer dyngru;
-    detail::DenseLayer post0;
+    detail::DenseLayer post0;  ///< columns of [h | tokens]; the ê columns and the bias are in instr.post
     detail::DenseLayer post_out;
-    std::vector<detail::DenseLayer> actor;
-    std::vector<detail::DenseLayer> stop;
-    std::vector<detail::DenseLayer> value;
+    std::vector<detail::DenseLayer> actor;  ///< actor[0]: columns of [h | z]; the rest in instr.actor
+    std::vector<detail::DenseLayer> stop;   ///< likewise
+    std::vector<detail::DenseLayer> value;  ///< likewise
+    detail::InstructionLayers instr;
+    /// The terms of the null embedding (shared by every agent without an instruction in force).
+    detail::AlignedVector<float> null_hid, null_post, null_actor, null_stop, null_value;
+    /// instr.hid's term for ê = 0, the previous projected embedding after a reset.
+    detail::AlignedVector<float> reset_hid;
     detail::DenseLayer actor_out;
     detail::DenseLayer stop_out;
     detail::DenseLayer value_out;
@@ -82,6 +123,12 @@ struct Model::Impl {
     std::size_t max_conv_words = 0;   ///< largest im2col activation words of one agent's conv layer
     std::size_t max_conv_cols = 0;    ///< largest im2col floats of one agent's conv layer
     std::size_t max_fmap = 0;         ///< largest feature map floats of one agent
+
+    /// Writes the terms of the conditioning embedding `e` [embed_dim] for one agent. Allocation-free; the
+    /// result does not depend on anything but `e` (so a cached copy is exact).
+    void instruction_terms(const float* e, const detail::TermScratch& s, const detail::InstructionTerms& out) const;
+    /// instr.hid's term for a projected embedding `ehat` [hidden] into hid [deter].
+    void hid_term(const float* ehat, const detail::TermScratch& s, float* hid) const;
 };
 
 }  // namespace i2a::controller

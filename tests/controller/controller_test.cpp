@@ -227,6 +227,50 @@ TEST(Batch, EqualsSeparateControllers) {
     }
 }
 
+// Each agent of a batch changes its embedding (new ids, the same id with another embedding, none) and is reset at
+// its own steps, and some instructions complete: in every precision the batch still equals one controller per
+// agent, bit for bit, so the cached instruction terms are per agent.
+TEST(Batch, EqualsSeparateControllersThroughInstructionChanges) {
+    const HyperParams hp = sizes("tiny", 24, 6, 2);
+    for (Precision p : {Precision::fp32, Precision::bf16, Precision::int8}) {
+        ModelOptions mo;
+        mo.precision = p;
+        const auto model = Model::create(hp, perturbed_weights(hp, 8), mo);
+        ControllerOptions co = deterministic(0.6f);  // each agent of a batch samples from its own stream
+        co.compute_value = true;
+        constexpr int n = 10, steps = 8;
+        Controller batch(model, co, n);
+        std::vector<std::unique_ptr<Controller>> singles;
+        for (int i = 0; i < n; ++i) singles.push_back(std::make_unique<Controller>(model, co));
+        int stopped = 0;
+        for (int t = 0; t < steps; ++t) {
+            const auto obs = observations(hp.obs_dim, n, 90 + t);
+            std::vector<Observation> views;
+            std::vector<Setpoint> sps;
+            for (int i = 0; i < n; ++i) {
+                views.push_back(view(obs[i]));
+                const int phase = (t + i) / (2 + i % 3);  // agents change at different steps
+                Setpoint sp = phase % 3 == 2 ? Setpoint{} : instruction(1 + phase / 2, hp.embed_dim, 7 * phase + i);
+                sps.push_back(sp);
+                if ((t * 7 + i) % 11 == 0) {
+                    batch.reset(i);
+                    singles[i]->reset(0);
+                }
+            }
+            std::vector<StepResult> rb(n);
+            ASSERT_EQ(batch.step_batch(views.data(), sps.data(), rb.data(), n), StepStatus::ok);
+            for (int i = 0; i < n; ++i) {
+                const StepResult rs = singles[i]->step(views[i], sps[i]);
+                EXPECT_TRUE(same(rb[i], rs)) << to_string(p) << " agent " << i << " step " << t;
+                EXPECT_EQ(rb[i].value, rs.value) << to_string(p) << " agent " << i << " step " << t;
+                EXPECT_EQ(std::memcmp(batch.deter_state(i), singles[i]->deter_state(0), hp.deter * 4), 0);
+                stopped += rb[i].stopped;
+            }
+        }
+        EXPECT_GT(stopped, 0) << to_string(p) << ": the schedule should complete some instructions";
+    }
+}
+
 TEST(Reset, StartsANewEpisode) {
     const HyperParams hp = sizes("tiny");
     const auto model = tiny_model(hp);
@@ -360,9 +404,15 @@ TEST(Accounting, BytesAndFlops) {
         for (auto d : spec.shape) m *= static_cast<std::size_t>(d);
         macs += m;
     }
+    // Columns that only the conditioning embedding feeds run when it changes, not per step: lang.proj, dynin3
+    // and the columns of ê (or of N(dynin3(ê))) in rssm.dynhid, rssm.post.0, actor.0 and stop.0.
+    const std::size_t E = hp.embed_dim, H = hp.hidden, U = hp.units, D = hp.deter;
+    macs -= E * H + H * H + D * H + H * H + 2 * U * H;
     const auto f32 = Model::create(hp, w), i8 = Model::create(hp, w, {Precision::int8, true});
     EXPECT_EQ(f32->step_flops(), 2 * macs);
-    EXPECT_GT(f32->step_flops(true), f32->step_flops());
+    const std::size_t value_macs = static_cast<std::size_t>(hp.deter + hp.latent_dim()) * U +
+                                   static_cast<std::size_t>(hp.value_layers - 1) * U * U + U * hp.value_bins;
+    EXPECT_EQ(f32->step_flops(true), 2 * (macs + value_macs));
     EXPECT_GE(f32->step_weight_bytes(), 4 * macs);
     EXPECT_LT(f32->step_weight_bytes(), 4 * macs * 11 / 10);
     EXPECT_LT(i8->step_weight_bytes(), f32->step_weight_bytes() / 3);

@@ -63,6 +63,88 @@ INSTANTIATE_TEST_SUITE_P(Presets, ReferenceStep,
                                     (p.param.simd ? "_simd" : "_portable");
                          });
 
+// The instruction layers run only when an agent's conditioning embedding changes; their cached terms must give
+// the same steps as the equations. Four agents in one batch follow different schedules (new ids, the same id with
+// a new embedding, no instruction, an instruction whose embedding is the null one, a return to an earlier
+// embedding, resets), each checked against its own plain-loop reference at every step.
+TEST(InstructionTerms, FollowTheEmbeddingOfEveryAgent) {
+    const HyperParams hp = sizes("tiny", 24, 6, 2);
+    const Weights w = perturbed_weights(hp, 13);
+    ControllerOptions co;
+    co.greedy = true;
+    co.latent_mode = true;
+    co.compute_value = true;
+    co.stop_threshold = 1.0f;  // never reached: which embedding is in force depends on the schedule only
+    constexpr int n = 4, steps = 9;
+    Controller ctl(Model::create(hp, w), co, n);
+    std::vector<ReferenceModel> refs(n, ReferenceModel(hp, w));
+    Setpoint null_instruction = instruction(40, hp.embed_dim, 1);
+    std::copy(w.at("lang.null").data.begin(), w.at("lang.null").data.end(), null_instruction.embedding.begin());
+    const Setpoint a = instruction(1, hp.embed_dim, 21), b = instruction(2, hp.embed_dim, 22);
+    Setpoint b_again = instruction(3, hp.embed_dim, 23);
+    b_again.embedding = b.embedding;
+    const Setpoint same_id_new_embedding = instruction(1, hp.embed_dim, 24);
+    // schedule[t][agent]; 'R' in resets[t][agent] resets that agent before step t.
+    const Setpoint none{};
+    const Setpoint schedule[steps][n] = {{a, none, a, null_instruction},
+                                         {a, a, a, null_instruction},
+                                         {b, a, a, none},
+                                         {b, same_id_new_embedding, none, a},
+                                         {none, same_id_new_embedding, none, a},
+                                         {b_again, b, a, b},
+                                         {b_again, b, a, b},
+                                         {a, none, b, null_instruction},
+                                         {a, none, b, null_instruction}};
+    const char* resets[steps] = {"....", "....", "....", "..R.", "....", "R...", "...R", "....", ".R.."};
+    for (int t = 0; t < steps; ++t) {
+        const auto obs = observations(hp.obs_dim, n, 70 + t);
+        std::vector<Observation> views;
+        for (int i = 0; i < n; ++i) {
+            views.push_back(view(obs[i]));
+            if (resets[t][i] == 'R') {
+                ctl.reset(i);
+                refs[i].reset();
+            }
+        }
+        std::vector<StepResult> r(n);
+        ASSERT_EQ(ctl.step_batch(views.data(), schedule[t], r.data(), n), StepStatus::ok);
+        for (int i = 0; i < n; ++i) {
+            const Setpoint& sp = schedule[t][i];
+            const auto out = refs[i].step(obs[i], nullptr, sp.active ? sp.embedding.data() : nullptr);
+            const std::string where = "agent " + std::to_string(i) + " step " + std::to_string(t);
+            EXPECT_LT(normalised_error(ctl.deter_state(i), out.h, hp.deter), 1e-6) << where;
+            EXPECT_NEAR(r[i].p_stop, out.p_stop, 1e-6) << where;
+            EXPECT_NEAR(r[i].value, out.value, 1e-5 * std::max(1.0, std::fabs(out.value))) << where;
+            EXPECT_EQ(r[i].action.discrete, out.action) << where;
+        }
+    }
+}
+
+// When the stop head fires, the null embedding conditions the following steps (with the same id) until a new
+// id arrives; the cached terms follow.
+TEST(InstructionTerms, FollowTheStopHead) {
+    const HyperParams hp = sizes("tiny", 24, 6, 0);
+    Weights w = perturbed_weights(hp, 14);
+    for (float& v : w.at("stop.out.bias").data) v += 500.0f;  // fires whenever an instruction is in force
+    ControllerOptions co;
+    co.greedy = true;
+    co.latent_mode = true;
+    Controller ctl(Model::create(hp, w), co);
+    ReferenceModel ref(hp, w);
+    const Setpoint first = instruction(1, hp.embed_dim, 31), second = instruction(2, hp.embed_dim, 32);
+    const Setpoint sent[] = {first, first, first, second, second, first};
+    const bool in_force[] = {true, false, false, true, false, true};  // a new id each time it is in force
+    const auto obs = observations(hp.obs_dim, 6, 9);
+    for (int t = 0; t < 6; ++t) {
+        const StepResult r = ctl.step(view(obs[t]), sent[t]);
+        ASSERT_EQ(r.instruction_in_force, in_force[t]) << "step " << t;
+        EXPECT_EQ(r.stopped, in_force[t]) << "step " << t;
+        const auto out = ref.step(obs[t], nullptr, in_force[t] ? sent[t].embedding.data() : nullptr);
+        EXPECT_LT(normalised_error(ctl.deter_state(0), out.h, hp.deter), 1e-6) << "step " << t;
+        EXPECT_EQ(r.action.discrete, out.action) << "step " << t;
+    }
+}
+
 // Every layer of every preset, at its real shape, against a double-precision plain loop (fp32 weights).
 class ReferenceLayers : public ::testing::TestWithParam<std::string> {};
 

@@ -111,6 +111,8 @@ class Controller {
 
     /// The deterministic state h_t of `agent` (deter floats), e.g. for tests and debugging.
     const float* deter_state(std::size_t agent) const noexcept;
+    /// The stochastic state z_t of `agent` (stoch x classes floats, one-hot per latent), e.g. for tests.
+    const float* latent_state(std::size_t agent) const noexcept;
 
     struct Workspace;
 
