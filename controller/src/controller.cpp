@@ -56,13 +56,16 @@ void softmax(float* p, int n, float inv_temperature) {
     v /= v.sum();
 }
 
+// The first i whose cumulative probability exceeds u (n - 1 when u is beyond the rounded total). The running sum
+// never decreases, so that index is the count of sums at or below u: no branch to mispredict.
 int sample(const float* probs, int n, float u) {
     float c = 0.0f;
-    for (int i = 0; i < n; ++i) {
+    int k = 0;
+    for (int i = 0; i + 1 < n; ++i) {
         c += probs[i];
-        if (u < c) return i;
+        k += c <= u;
     }
-    return n - 1;  // u beyond the rounded total
+    return k;
 }
 
 int argmax(const float* v, int n) { return static_cast<int>(std::max_element(v, v + n) - v); }
@@ -89,6 +92,11 @@ void detail::gru_eigen(const float* gates, const float* h, float* out, int n) {
     const CMap reset(gates, n), cand(gates + n, n), update(gates + 2 * n, n), prev(h, n);
     Eigen::Map<Eigen::ArrayXf>(out, n) =
         prev + (1.0f + (1.0f - update).exp()).inverse() * (((1.0f + (-reset).exp()).inverse() * cand).tanh() - prev);
+}
+
+void detail::symlog_eigen(const float* in, float* out, int n) {
+    const Eigen::Map<const Eigen::ArrayXf> v(in, n);
+    Eigen::Map<Eigen::ArrayXf>(out, n) = v.sign() * v.abs().log1p();
 }
 
 void detail::softmax_mix_eigen(float* x, int groups, int classes, float unimix) {
@@ -336,9 +344,7 @@ class Pass {
                     std::fill_n(dst, od, 0.0f);
                     continue;
                 }
-                // symlog(v) = sign(v) ln(1 + |v|), vectorised by Eigen.
-                const Eigen::Map<const Eigen::ArrayXf> v(obs[b].features, static_cast<Eigen::Index>(od));
-                Eigen::Map<Eigen::ArrayXf>(dst, static_cast<Eigen::Index>(od)) = v.sign() * v.abs().log1p();
+                m_.symlog(obs[b].features, dst, static_cast<int>(od));
             }
             const float* x = w_.x_sym.data();
             std::size_t xs = od;

@@ -59,6 +59,8 @@ using GruFn = void (*)(const float* gates, const float* h, float* out, int n);
 
 /// In place, for each of `groups` groups of `classes` logits: p = (1 - unimix) softmax(x) + unimix / classes.
 using SoftmaxMixFn = void (*)(float* x, int groups, int classes, float unimix);
+/// out = symlog(in) = sign(in) ln(1 + |in|) over n finite values.
+using SymlogFn = void (*)(const float* in, float* out, int n);
 
 MatmulSig matmul_f32_portable;
 MatmulSig matmul_bf16_portable;
@@ -72,6 +74,7 @@ MatmulSig matmul_f32_avx512;
 void norm_silu_avx512(float* y, int n, const float* scale, float eps);
 void gru_avx512(const float* gates, const float* h, float* out, int n);
 void softmax_mix_avx512(float* x, int groups, int classes, float unimix);
+void symlog_avx512(const float* in, float* out, int n);
 #endif
 #if defined(I2A_HAVE_AVX512_BF16)
 MatmulSig matmul_bf16_avx512;

@@ -38,9 +38,36 @@ __m512 exp_ps(__m512 x) {
     return _mm512_scalef_ps(p, k);
 }
 
+// 1 / d through the 14-bit reciprocal and one Newton step (about 1 ulp; a division costs several times more).
+__m512 reciprocal_ps(__m512 d) {
+    const __m512 r = _mm512_rcp14_ps(d);
+    return _mm512_mul_ps(r, _mm512_fnmadd_ps(d, r, _mm512_set1_ps(2.0f)));
+}
+
 __m512 sigmoid_ps(__m512 x) {
     const __m512 one = _mm512_set1_ps(1.0f);
-    return _mm512_div_ps(one, _mm512_add_ps(one, exp_ps(_mm512_sub_ps(_mm512_setzero_ps(), x))));
+    return reciprocal_ps(_mm512_add_ps(one, exp_ps(_mm512_sub_ps(_mm512_setzero_ps(), x))));
+}
+
+// ln(y) for finite y >= 1: y = 2^e m with m in [sqrt(1/2), sqrt(2)), ln(m) by Cephes' logf polynomial (about 1 ulp).
+__m512 log_ps(__m512 y) {
+    __m512 e = _mm512_getexp_ps(y);
+    __m512 m = _mm512_getmant_ps(y, _MM_MANT_NORM_1_2, _MM_MANT_SIGN_zero);
+    const __mmask16 big = _mm512_cmp_ps_mask(m, _mm512_set1_ps(1.41421356f), _CMP_GT_OQ);
+    m = _mm512_mask_mul_ps(m, big, m, _mm512_set1_ps(0.5f));
+    e = _mm512_mask_add_ps(e, big, e, _mm512_set1_ps(1.0f));
+    const __m512 f = _mm512_sub_ps(m, _mm512_set1_ps(1.0f));
+    static constexpr float c[] = {7.0376836292e-2f,  -1.1514610310e-1f, 1.1676998740e-1f,
+                                  -1.2420140846e-1f, 1.4249322787e-1f,  -1.6668057665e-1f,
+                                  2.0000714765e-1f,  -2.4999993993e-1f, 3.3333331174e-1f};
+    __m512 p = _mm512_set1_ps(c[0]);
+    for (int i = 1; i < 9; ++i) p = _mm512_fmadd_ps(p, f, _mm512_set1_ps(c[i]));
+    const __m512 f2 = _mm512_mul_ps(f, f);
+    __m512 r = _mm512_mul_ps(_mm512_mul_ps(p, f), f2);
+    r = _mm512_fmadd_ps(e, _mm512_set1_ps(-2.12194440e-4f), r);
+    r = _mm512_fnmadd_ps(f2, _mm512_set1_ps(0.5f), r);
+    r = _mm512_add_ps(f, r);
+    return _mm512_fmadd_ps(e, _mm512_set1_ps(0.693359375f), r);
 }
 
 __mmask16 tail_mask(int left) {
@@ -77,8 +104,47 @@ void gru_avx512(const float* gates, const float* h, float* out, int n) {
     }
 }
 
+void symlog_avx512(const float* in, float* out, int n) {
+    const __m512 one = _mm512_set1_ps(1.0f);
+    for (int i = 0; i < n; i += 16) {
+        const __mmask16 m = tail_mask(n - i);
+        const __m512 v = _mm512_maskz_loadu_ps(m, in + i);
+        const __m512 a = _mm512_abs_ps(v);
+        // log1p(a) = ln(1 + a) * a / ((1 + a) - 1): the ratio undoes the rounding of 1 + a (a itself when it vanishes).
+        const __m512 y = _mm512_add_ps(one, a);
+        const __m512 u = _mm512_sub_ps(y, one);
+        const __mmask16 exact = _mm512_cmp_ps_mask(u, _mm512_setzero_ps(), _CMP_EQ_OQ);
+        const __m512 l = _mm512_mask_blend_ps(exact, _mm512_mul_ps(log_ps(y), _mm512_div_ps(a, u)), a);
+        // sign(v) * l: copy v's sign bit onto l (l >= 0).
+        const __m512 sign = _mm512_and_ps(v, _mm512_castsi512_ps(_mm512_set1_epi32(static_cast<int>(0x80000000u))));
+        _mm512_mask_storeu_ps(out + i, m, _mm512_or_ps(l, sign));
+    }
+}
+
 void softmax_mix_avx512(float* x, int groups, int classes, float unimix) {
     const __m512 mix = _mm512_set1_ps(unimix / static_cast<float>(classes));
+    if (classes <= 16 && 16 % classes == 0) {
+        // Several whole groups per vector: max and sum within each group of lanes by a butterfly (lane j meets
+        // lane j ^ s), which leaves every lane of a group with the same result.
+        const __m512i lane = _mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
+        const int total = groups * classes;
+        for (int i = 0; i < total; i += 16) {
+            const __mmask16 k = tail_mask(total - i);  // whole groups only: total and 16 are multiples of classes
+            const __m512 v = _mm512_maskz_loadu_ps(k, x + i);
+            __m512 vmax = v;
+            for (int s = 1; s < classes; s <<= 1) {
+                vmax = _mm512_max_ps(vmax, _mm512_permutexvar_ps(_mm512_xor_si512(lane, _mm512_set1_epi32(s)), vmax));
+            }
+            const __m512 e = exp_ps(_mm512_sub_ps(v, vmax));
+            __m512 sum = e;
+            for (int s = 1; s < classes; s <<= 1) {
+                sum = _mm512_add_ps(sum, _mm512_permutexvar_ps(_mm512_xor_si512(lane, _mm512_set1_epi32(s)), sum));
+            }
+            const __m512 scale = _mm512_div_ps(_mm512_set1_ps(1.0f - unimix), sum);
+            _mm512_mask_storeu_ps(x + i, k, _mm512_fmadd_ps(e, scale, mix));
+        }
+        return;
+    }
     for (int g = 0; g < groups; ++g) {
         float* v = x + static_cast<std::size_t>(g) * classes;
         __m512 vmax = _mm512_set1_ps(-3.0e38f);

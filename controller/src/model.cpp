@@ -193,11 +193,13 @@ std::shared_ptr<const Model> Model::create(const HyperParams& hp, const Weights&
     impl->norm_silu = detail::norm_silu_eigen;
     impl->gru = detail::gru_eigen;
     impl->softmax_mix = detail::softmax_mix_eigen;
+    impl->symlog = detail::symlog_eigen;
 #if defined(I2A_HAVE_AVX512_F32)
     if (options.allow_simd && detail::cpu_kernels().f32) {
         impl->norm_silu = detail::norm_silu_avx512;
         impl->gru = detail::gru_avx512;
         impl->softmax_mix = detail::softmax_mix_avx512;
+        impl->symlog = detail::symlog_avx512;
     }
 #endif
     impl->kernel_name = simd ? (options.precision == Precision::int8   ? "avx512-vnni"

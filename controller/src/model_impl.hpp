@@ -16,6 +16,7 @@ constexpr float kNormEps = 1e-4f;
 void norm_silu_eigen(float* y, int n, const float* scale, float eps);
 void gru_eigen(const float* gates, const float* h, float* out, int n);
 void softmax_mix_eigen(float* x, int groups, int classes, float unimix);
+void symlog_eigen(const float* in, float* out, int n);
 
 /// A dense layer y = W x + b, optionally followed by RMSNorm (learned scale) and SiLU.
 struct DenseLayer {
@@ -98,6 +99,7 @@ struct Model::Impl {
     detail::NormSiluFn norm_silu = nullptr;  ///< element-wise ops: AVX-512 when the matrices use it, else Eigen
     detail::GruFn gru = nullptr;
     detail::SoftmaxMixFn softmax_mix = nullptr;
+    detail::SymlogFn symlog = nullptr;
     detail::AlignedVector<float> null_embedding;
     std::vector<detail::DenseLayer> enc;
     std::vector<detail::ConvLayer> cnn;

@@ -8,6 +8,7 @@
 
 #include "i2a/controller/controller.hpp"
 #include "kernels.hpp"
+#include "model_impl.hpp"
 #include "reference_model.hpp"
 #include "test_support.hpp"
 
@@ -128,6 +129,54 @@ TEST(Kernels, SimdMatchesPortable) {
             for (int b = 0; b < batch; ++b)
                 for (int k = 0; k < 3; ++k) EXPECT_EQ(y[1][b * (rows + 3) + rows + k], 7.0f) << what;
         }
+    }
+}
+
+// The AVX-512 element-wise ops (polynomial exp and log, reciprocal by Newton step, in-vector group reductions)
+// against the Eigen ones on the shapes the presets use and on awkward ones.
+TEST(Kernels, ElementwiseSimdMatchesEigen) {
+    const HyperParams hp = sizes("tiny");
+    const Weights w = perturbed_weights(hp, 1);
+    const auto simd = Model::create(hp, w, ModelOptions{Precision::fp32, true});
+    const auto plain = Model::create(hp, w, ModelOptions{Precision::fp32, false});
+    const Model::Impl &a = simd->impl(), &b = plain->impl();
+    std::mt19937_64 gen(5);
+    std::normal_distribution<float> nd(0.0f, 3.0f);
+    auto random = [&](std::size_t n, float scale) {
+        std::vector<float> v(n);
+        for (auto& x : v) x = nd(gen) * scale;
+        return v;
+    };
+    for (int classes : {2, 3, 4, 8, 16, 24, 32}) {
+        for (int groups : {1, 5, 32}) {
+            std::vector<float> x = random(static_cast<std::size_t>(groups) * classes, classes == 16 ? 30.0f : 1.0f),
+                               y = x;
+            a.softmax_mix(x.data(), groups, classes, 0.01f);
+            b.softmax_mix(y.data(), groups, classes, 0.01f);
+            EXPECT_LT(normalised_error(x, y, x.size()), 1e-6) << "softmax " << groups << " x " << classes;
+        }
+    }
+    std::vector<float> v = random(77, 1.0f);
+    for (float special : {0.0f, -0.0f, 1e-30f, -3e-8f, 6e-8f, 1e-3f, 0.5f, -1.0f, 1e4f, -3e38f, 3.4e38f})
+        v.push_back(special);
+    for (std::size_t i = 0; i < 40; ++i) v.push_back(std::ldexp(nd(gen), static_cast<int>(i) - 20));
+    std::vector<float> sa(v.size()), sb(v.size());
+    a.symlog(v.data(), sa.data(), static_cast<int>(v.size()));
+    b.symlog(v.data(), sb.data(), static_cast<int>(v.size()));
+    for (std::size_t i = 0; i < v.size(); ++i) {
+        EXPECT_NEAR(sa[i], sb[i], 2e-7f * std::fabs(sb[i])) << "symlog(" << v[i] << ")";
+    }
+    for (int n : {1, 17, 64, 256}) {
+        const std::vector<float> gates = random(3 * static_cast<std::size_t>(n), 1.0f), h = random(n, 0.3f);
+        std::vector<float> ga(n), gb(n);
+        a.gru(gates.data(), h.data(), ga.data(), n);
+        b.gru(gates.data(), h.data(), gb.data(), n);
+        EXPECT_LT(normalised_error(ga, gb, n), 1e-6) << "gru " << n;
+        std::vector<float> na = random(n, 10.0f), nb = na;
+        const std::vector<float> scale = random(n, 0.3f);
+        a.norm_silu(na.data(), n, scale.data(), 1e-4f);
+        b.norm_silu(nb.data(), n, scale.data(), 1e-4f);
+        EXPECT_LT(normalised_error(na, nb, n), 1e-6) << "norm_silu " << n;
     }
 }
 
