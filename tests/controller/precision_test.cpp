@@ -106,25 +106,32 @@ TEST(Kernels, SimdMatchesPortable) {
     std::mt19937_64 gen(3);
     std::normal_distribution<float> nd(0.0f, 1.0f);
     for (Precision p : {Precision::fp32, Precision::bf16, Precision::int8}) {
-        for (auto [rows, cols, batch] : {std::tuple{1, 1, 1}, std::tuple{17, 3, 2}, std::tuple{33, 130, 5},
-                                         std::tuple{200, 77, 8}, std::tuple{48, 300, 11}, std::tuple{129, 64, 20}}) {
+        for (auto [rows, cols, batch] :
+             {std::tuple{1, 1, 1}, std::tuple{17, 3, 2}, std::tuple{33, 130, 5}, std::tuple{200, 77, 8},
+              std::tuple{48, 300, 11}, std::tuple{129, 64, 20}, std::tuple{20, 2500, 3}}) {
             std::vector<float> wt(static_cast<std::size_t>(rows) * cols), bias(rows),
                 x(static_cast<std::size_t>(batch) * cols);
             for (auto& v : wt) v = nd(gen);
             for (auto& v : bias) v = nd(gen);
             for (auto& v : x) v = nd(gen);
-            std::vector<float> y[2];
+            std::vector<float> y[2], scales[2];
+            std::vector<std::uint32_t> words[2];
             for (int simd = 0; simd < 2; ++simd) {
                 const detail::PackedMatrix m(wt.data(), rows, cols, cols, bias.data(), p, simd == 1);
-                std::vector<std::uint32_t> words(static_cast<std::size_t>(batch) * m.ksteps());
-                std::vector<float> scales(static_cast<std::size_t>(batch) * m.scale_stride());
+                // One guard word after the activations of every item: the conversion writes only its own words.
+                const std::size_t xs = m.ksteps() + 1;
+                words[simd].assign(batch * xs, 0xdeadbeefu);
+                scales[simd].assign(static_cast<std::size_t>(batch) * m.scale_stride(), 0.0f);
                 // Outputs beyond `rows` in each item's stride must stay untouched (masked stores).
                 y[simd].assign(static_cast<std::size_t>(batch) * (rows + 3), 7.0f);
-                m.prepare(x.data(), cols, batch, words.data(), m.ksteps(), scales.data());
-                m.multiply(words.data(), m.ksteps(), scales.data(), batch, y[simd].data(), rows + 3);
+                m.prepare(x.data(), cols, batch, words[simd].data(), xs, scales[simd].data());
+                m.multiply(words[simd].data(), xs, scales[simd].data(), batch, y[simd].data(), rows + 3);
             }
             const std::string what = std::string(to_string(p)) + " " + std::to_string(rows) + "x" +
                                      std::to_string(cols) + " batch " + std::to_string(batch);
+            // Both conversions produce the same activation words and scales (int8: the same quantisation).
+            EXPECT_EQ(words[1], words[0]) << what;
+            EXPECT_EQ(scales[1], scales[0]) << what;
             EXPECT_LT(normalised_error(y[1], y[0], y[0].size()), 1e-6) << what;
             for (int b = 0; b < batch; ++b)
                 for (int k = 0; k < 3; ++k) EXPECT_EQ(y[1][b * (rows + 3) + rows + k], 7.0f) << what;
