@@ -79,12 +79,14 @@ bool all_finite(const float* v, std::size_t n) {
 
 }  // namespace
 
-void detail::norm_silu_eigen(float* y, int n, const float* scale, float eps) {
-    Eigen::Map<Eigen::ArrayXf> v(y, n);
+void detail::norm_silu_eigen(float* y, std::size_t ys, int rows, int n, const float* scale, float eps) {
     const Eigen::Map<const Eigen::ArrayXf> s(scale, n);
-    const float inv = 1.0f / std::sqrt(v.square().mean() + eps);
-    v = v * inv * s;
-    v = v / (1.0f + (-v).exp());
+    for (int r = 0; r < rows; ++r) {
+        Eigen::Map<Eigen::ArrayXf> v(y + r * ys, n);
+        const float inv = 1.0f / std::sqrt(v.square().mean() + eps);
+        v = v * inv * s;
+        v = v / (1.0f + (-v).exp());
+    }
 }
 
 void detail::gru_eigen(const float* gates, const float* h, float* out, int n) {
@@ -288,10 +290,7 @@ class Pass {
     void multiply(const detail::DenseLayer& l, float* y, std::size_t ys, const float* add = nullptr,
                   std::size_t as = 0) {
         l.matrix.multiply(w_.words.data(), w_.words_stride, w_.xscale.data(), n_, y, ys, add, as);
-        if (l.norm()) {
-            for (int b = 0; b < n_; ++b)
-                m_.norm_silu(y + b * ys, l.matrix.rows(), l.norm_scale.data(), detail::kNormEps);
-        }
+        if (l.norm()) m_.norm_silu(y, ys, n_, l.matrix.rows(), l.norm_scale.data(), detail::kNormEps);
     }
 
     // y = blocks(own slices of x) [+ add] [+ shared(common)], then RMSNorm + SiLU when the layer has it.
@@ -311,7 +310,7 @@ class Pass {
             l.shared.multiply(w_.words.data(), w_.words_stride, w_.xscale.data(), n_, y, ys, y, ys);
         }
         if (!l.norm_scale.empty()) {
-            for (int b = 0; b < n_; ++b) m_.norm_silu(y + b * ys, out, l.norm_scale.data(), detail::kNormEps);
+            m_.norm_silu(y, ys, n_, out, l.norm_scale.data(), detail::kNormEps);
         }
     }
 
@@ -402,9 +401,8 @@ class Pass {
                 c.matrix.prepare(w_.im2col.data() + b * pixels * kc, kc, rows, wd, ks, sc);
                 float* y = nxt + b * m_.max_fmap;
                 c.matrix.multiply(wd, ks, sc, rows, y, c.out_channels);
-                for (std::size_t p = 0; p < pixels; ++p) {
-                    m_.norm_silu(y + p * c.out_channels, c.out_channels, c.norm_scale.data(), detail::kNormEps);
-                }
+                m_.norm_silu(y, c.out_channels, static_cast<int>(pixels), c.out_channels, c.norm_scale.data(),
+                             detail::kNormEps);
             }
             std::swap(in, nxt);
         }

@@ -51,8 +51,9 @@ using PrepareSig = void(const float* in, std::size_t in_stride, int cols, int ba
                         int ksteps, float* xscale);
 using PrepareFn = PrepareSig*;
 
-/// In place: y = silu(rmsnorm(y) * scale) over n values (RMSNorm epsilon `eps`).
-using NormSiluFn = void (*)(float* y, int n, const float* scale, float eps);
+/// In place, for each of `rows` rows of n values (row r at y + r * ys): y = silu(rmsnorm(y) * scale) (RMSNorm
+/// epsilon `eps`).
+using NormSiluFn = void (*)(float* y, std::size_t ys, int rows, int n, const float* scale, float eps);
 /// One GRU block of n units: gates = [reset | candidate | update] (3n), out = h + sigma(u - 1) * (tanh(sigma(r) * c) -
 /// h).
 using GruFn = void (*)(const float* gates, const float* h, float* out, int n);
@@ -71,7 +72,7 @@ PrepareSig prepare_int8_portable;
 
 #if defined(I2A_HAVE_AVX512_F32)
 MatmulSig matmul_f32_avx512;
-void norm_silu_avx512(float* y, int n, const float* scale, float eps);
+void norm_silu_avx512(float* y, std::size_t ys, int rows, int n, const float* scale, float eps);
 void gru_avx512(const float* gates, const float* h, float* out, int n);
 void softmax_mix_avx512(float* x, int groups, int classes, float unimix);
 void symlog_avx512(const float* in, float* out, int n);

@@ -76,18 +76,39 @@ __mmask16 tail_mask(int left) {
 
 }  // namespace
 
-void norm_silu_avx512(float* y, int n, const float* scale, float eps) {
-    __m512 sq = _mm512_setzero_ps();
-    for (int i = 0; i < n; i += 16) {
-        const __m512 v = _mm512_maskz_loadu_ps(tail_mask(n - i), y + i);
-        sq = _mm512_fmadd_ps(v, v, sq);
-    }
-    const __m512 inv = _mm512_set1_ps(1.0f / __builtin_sqrtf(_mm512_reduce_add_ps(sq) / static_cast<float>(n) + eps));
-    for (int i = 0; i < n; i += 16) {
-        const __mmask16 m = tail_mask(n - i);
-        const __m512 v =
-            _mm512_mul_ps(_mm512_mul_ps(_mm512_maskz_loadu_ps(m, y + i), inv), _mm512_maskz_loadu_ps(m, scale + i));
-        _mm512_mask_storeu_ps(y + i, m, _mm512_mul_ps(v, sigmoid_ps(v)));
+void norm_silu_avx512(float* y, std::size_t ys, int rows, int n, const float* scale, float eps) {
+    // Sixteen rows at a time: their sums of squares first (independent chains that overlap), then all their
+    // 1 / sqrt(mean + eps) in one vector (reciprocal square root and a Newton step, no scalar square root or
+    // division on each row's critical path), then the rows themselves.
+    for (int r0 = 0; r0 < rows; r0 += 16) {
+        const int count = rows - r0 < 16 ? rows - r0 : 16;
+        alignas(64) float mean[16] = {};
+        for (int r = 0; r < count; ++r) {
+            const float* row = y + (r0 + r) * ys;
+            __m512 sq = _mm512_setzero_ps();
+            for (int i = 0; i < n; i += 16) {
+                const __m512 v = _mm512_maskz_loadu_ps(tail_mask(n - i), row + i);
+                sq = _mm512_fmadd_ps(v, v, sq);
+            }
+            mean[r] = _mm512_reduce_add_ps(sq);
+        }
+        const __m512 x =
+            _mm512_fmadd_ps(_mm512_load_ps(mean), _mm512_set1_ps(1.0f / static_cast<float>(n)), _mm512_set1_ps(eps));
+        __m512 inv = _mm512_rsqrt14_ps(x);
+        inv = _mm512_mul_ps(_mm512_mul_ps(_mm512_set1_ps(0.5f), inv),
+                            _mm512_fnmadd_ps(_mm512_mul_ps(x, inv), inv, _mm512_set1_ps(3.0f)));
+        alignas(64) float inv_row[16];
+        _mm512_store_ps(inv_row, inv);
+        for (int r = 0; r < count; ++r) {
+            float* row = y + (r0 + r) * ys;
+            const __m512 k = _mm512_set1_ps(inv_row[r]);
+            for (int i = 0; i < n; i += 16) {
+                const __mmask16 m = tail_mask(n - i);
+                const __m512 v = _mm512_mul_ps(_mm512_mul_ps(_mm512_maskz_loadu_ps(m, row + i), k),
+                                               _mm512_maskz_loadu_ps(m, scale + i));
+                _mm512_mask_storeu_ps(row + i, m, _mm512_mul_ps(v, sigmoid_ps(v)));
+            }
+        }
     }
 }
 

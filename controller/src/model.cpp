@@ -228,7 +228,7 @@ void Model::Impl::hid_term(const float* e_hat, const detail::TermScratch& s, flo
     const PackedMatrix& d3 = instr.dynin3.matrix;
     d3.prepare(e_hat, d3.cols(), 1, s.words, d3.ksteps(), s.xscale);
     d3.multiply(s.words, d3.ksteps(), s.xscale, 1, s.x3, d3.rows());
-    norm_silu(s.x3, d3.rows(), instr.dynin3.norm_scale.data(), detail::kNormEps);
+    norm_silu(s.x3, 0, 1, d3.rows(), instr.dynin3.norm_scale.data(), detail::kNormEps);
     instr.hid.prepare(s.x3, instr.hid.cols(), 1, s.words, instr.hid.ksteps(), s.xscale);
     instr.hid.multiply(s.words, instr.hid.ksteps(), s.xscale, 1, hid, instr.hid.rows());
 }

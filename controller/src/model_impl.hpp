@@ -13,7 +13,7 @@ namespace i2a::controller::detail {
 constexpr float kNormEps = 1e-4f;
 
 /// The Eigen element-wise ops of the step (controller.cpp), used without AVX-512.
-void norm_silu_eigen(float* y, int n, const float* scale, float eps);
+void norm_silu_eigen(float* y, std::size_t ys, int rows, int n, const float* scale, float eps);
 void gru_eigen(const float* gates, const float* h, float* out, int n);
 void softmax_mix_eigen(float* x, int groups, int classes, float unimix);
 void symlog_eigen(const float* in, float* out, int n);

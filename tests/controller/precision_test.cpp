@@ -179,11 +179,15 @@ TEST(Kernels, ElementwiseSimdMatchesEigen) {
         a.gru(gates.data(), h.data(), ga.data(), n);
         b.gru(gates.data(), h.data(), gb.data(), n);
         EXPECT_LT(normalised_error(ga, gb, n), 1e-6) << "gru " << n;
-        std::vector<float> na = random(n, 10.0f), nb = na;
-        const std::vector<float> scale = random(n, 0.3f);
-        a.norm_silu(na.data(), n, scale.data(), 1e-4f);
-        b.norm_silu(nb.data(), n, scale.data(), 1e-4f);
-        EXPECT_LT(normalised_error(na, nb, n), 1e-6) << "norm_silu " << n;
+        for (int rows : {1, 7, 19}) {  // rows of n values, 3 apart: a row must not depend on its neighbours
+            std::vector<float> na = random(static_cast<std::size_t>(rows) * (n + 3), 10.0f), nb = na;
+            const std::vector<float> scale = random(n, 0.3f);
+            a.norm_silu(na.data(), n + 3, rows, n, scale.data(), 1e-4f);
+            b.norm_silu(nb.data(), n + 3, rows, n, scale.data(), 1e-4f);
+            EXPECT_LT(normalised_error(na, nb, na.size()), 1e-6) << "norm_silu " << rows << " x " << n;
+            for (int r = 0; r < rows; ++r)
+                for (int k = 0; k < 3; ++k) EXPECT_EQ(na[r * (n + 3) + n + k], nb[r * (n + 3) + n + k]);
+        }
     }
 }
 
