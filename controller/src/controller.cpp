@@ -70,11 +70,11 @@ int sample(const float* probs, int n, float u) {
 
 int argmax(const float* v, int n) { return static_cast<int>(std::max_element(v, v + n) - v); }
 
+// v - v is 0 for a finite value and NaN for NaN or infinity, and a NaN survives a sum: one vectorised pass, no
+// branch per value (a scalar loop with an early exit was a tenth of a small model's step).
 bool all_finite(const float* v, std::size_t n) {
-    for (std::size_t i = 0; i < n; ++i) {
-        if (!std::isfinite(v[i])) return false;
-    }
-    return true;
+    const Eigen::Map<const Eigen::ArrayXf> a(v, static_cast<Eigen::Index>(n));
+    return n == 0 || !std::isnan((a - a).sum());
 }
 
 }  // namespace
