@@ -62,9 +62,58 @@ inline float quantise_full_block(const float* src, std::uint8_t* dst) {
 
 }  // namespace
 
+namespace {
+
+inline __mmask16 first16(int n) {
+    return n >= 16 ? static_cast<__mmask16>(0xffff) : (n > 0 ? static_cast<__mmask16>((1u << n) - 1u) : 0);
+}
+
+// Columns [0, cols) into bytes [0, bytes) (padding encodes zero) with the inverse scale `inv`.
+inline void quantise_row(const float* src, int cols, int bytes, __m512 inv, std::uint8_t* dst) {
+    const __m128i offset = _mm_set1_epi8(static_cast<char>(0x80));
+    for (int c = 0; c < bytes; c += 16) {
+        const __m512i q = _mm512_cvtps_epi32(_mm512_mul_ps(_mm512_maskz_loadu_ps(first16(cols - c), src + c), inv));
+        _mm_mask_storeu_epi8(dst + c, first16(bytes - c), _mm_xor_si128(_mm512_cvtsepi32_epi8(q), offset));
+    }
+}
+
+// Rows of one block (at most 128 columns, the small layers): every item's largest |value| first (independent
+// chains that overlap), then sixteen items' scales and inverses in one vector, then the conversion. One scalar
+// reduction and two divisions in a row per item were most of a small layer's conversion.
+void prepare_single_blocks(const float* in, std::size_t in_stride, int cols, int batch, std::uint32_t* x,
+                           std::size_t xs, int ksteps, float* xscale) {
+    for (int b0 = 0; b0 < batch; b0 += 16) {
+        const int count = batch - b0 < 16 ? batch - b0 : 16;
+        alignas(64) float amax[16] = {}, inv[16];
+        for (int b = 0; b < count; ++b) {
+            const float* src = in + (b0 + b) * in_stride;
+            __m512 vmax = _mm512_setzero_ps();
+            for (int c = 0; c < cols; c += 16) {
+                vmax = _mm512_max_ps(vmax, _mm512_abs_ps(_mm512_maskz_loadu_ps(first16(cols - c), src + c)));
+            }
+            amax[b] = _mm512_reduce_max_ps(vmax);
+        }
+        const __m512 one = _mm512_set1_ps(1.0f), a = _mm512_load_ps(amax);
+        const __m512 scale =
+            _mm512_mask_div_ps(one, _mm512_cmp_ps_mask(a, _mm512_setzero_ps(), _CMP_GT_OQ), a, _mm512_set1_ps(127.0f));
+        _mm512_store_ps(inv, _mm512_div_ps(one, scale));
+        _mm512_mask_storeu_ps(xscale + b0, first16(count), scale);
+        for (int b = 0; b < count; ++b) {
+            quantise_row(in + (b0 + b) * in_stride, cols, ksteps * 4, _mm512_set1_ps(inv[b]),
+                         reinterpret_cast<std::uint8_t*>(x + (b0 + b) * xs));
+        }
+    }
+}
+
+}  // namespace
+
 void prepare_int8_avx512(const float* in, std::size_t in_stride, int cols, int batch, std::uint32_t* x, std::size_t xs,
                          int ksteps, float* xscale) {
     const int nblocks = int8_blocks(ksteps);
+    if (nblocks == 1 && batch > 1) {
+        prepare_single_blocks(in, in_stride, cols, batch, x, xs, ksteps, xscale);
+        return;
+    }
     const __m128i offset = _mm_set1_epi8(static_cast<char>(0x80));
     for (int b = 0; b < batch; ++b) {
         const float* src = in + b * in_stride;
