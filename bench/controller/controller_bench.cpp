@@ -289,8 +289,10 @@ nlohmann::json run_controller_bench(const ControllerBenchOptions& options, std::
                 }
                 const Timing t = time_steps(c, obs, sps, options.seconds_per_row);
                 const double flops = static_cast<double>(model->step_flops(false)) * batch;
+                // Each agent reads its own latents' one-hot columns: a batch reads a little more than one agent.
+                const std::size_t row_bytes = model->step_weight_bytes(false, static_cast<std::size_t>(batch));
                 auto bound = [&](double gbps, double gops) {
-                    return std::max(static_cast<double>(bytes) / (gbps * 1e9), flops / (gops * 1e9)) * 1e3;
+                    return std::max(static_cast<double>(row_bytes) / (gbps * 1e9), flops / (gops * 1e9)) * 1e3;
                 };
                 const double bound_ms = bound(bw.wall, peak.wall);
                 const double bound_cpu_ms = bound(bw.cpu, peak.cpu);
@@ -301,7 +303,7 @@ nlohmann::json run_controller_bench(const ControllerBenchOptions& options, std::
                                       {"ms_per_step", t.ms_per_step},
                                       {"cpu_ms_per_step", t.cpu_ms_per_step},
                                       {"steps_per_s", batch * 1e3 / t.ms_per_step},
-                                      {"weight_bytes", bytes},
+                                      {"weight_bytes", row_bytes},
                                       {"flops", flops},
                                       {"bandwidth_gbps", bw.wall},
                                       {"peak_gflops", peak.wall},

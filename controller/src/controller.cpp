@@ -114,6 +114,7 @@ struct Controller::Workspace {
     // Latent state per agent. The previous projected embedding ê_{t-1} enters the core only through
     // hid_prev = instr.hid's term of it (Model::Impl::hid_term).
     AlignedVector<float> h, z, a_prev, hid_prev;
+    AlignedVector<std::int32_t> z_prev;  // z_{t-1} as the column of each latent's class (-1: none, after a reset)
     std::vector<detail::Rng> rng;
     std::vector<Track> track;
     // Per agent, the terms of the conditioning embedding it used last (cond_key): valid as long as the
@@ -127,8 +128,9 @@ struct Controller::Workspace {
     AlignedVector<std::uint32_t> words;
     AlignedVector<float> xscale;
     std::size_t words_stride = 0;
+    AlignedVector<std::int32_t> z_new;  // z_t as columns
     AlignedVector<float> term_ehat, term_x3, x_sym, enc_a, enc_b, core_x, u, gates, h_new, post_in, post_h, logits,
-        feat, actor_a, actor_b, stop_a, stop_b, value_a, value_b, actor_out, stop_out, value_out;
+        actor_a, actor_b, stop_a, stop_b, value_a, value_b, actor_out, stop_out, value_out;
     AlignedVector<float> fmap_a, fmap_b, im2col;
 
     template <class T>
@@ -183,6 +185,8 @@ Controller::Controller(std::shared_ptr<const Model> model, const ControllerOptio
     Workspace::size(w.z, n * hp.latent_dim());
     Workspace::size(w.a_prev, n * hp.action_input_dim());
     Workspace::size(w.hid_prev, n * D);
+    w.z_prev.assign(n * hp.stoch, -1);
+    Workspace::size(w.z_new, n * hp.stoch);
     Workspace::size(w.cond_key, n * hp.embed_dim);
     Workspace::size(w.cond_hid, n * D);
     Workspace::size(w.cond_post, n * H);
@@ -218,7 +222,6 @@ Controller::Controller(std::shared_ptr<const Model> model, const ControllerOptio
     Workspace::size(w.post_in, n * (D + T));
     Workspace::size(w.post_h, n * H);
     Workspace::size(w.logits, n * hp.latent_dim());
-    Workspace::size(w.feat, n * (D + hp.latent_dim()));
     for (auto* v : {&w.actor_a, &w.actor_b, &w.stop_a, &w.stop_b, &w.value_a, &w.value_b}) Workspace::size(*v, n * U);
     Workspace::size(w.actor_out, n * Workspace::padded(hp.actor_out_dim()));
     Workspace::size(w.stop_out, n);
@@ -249,6 +252,7 @@ void Controller::reset(std::size_t agent) noexcept {
     };
     zero(w.h, hp.deter);
     zero(w.z, hp.latent_dim());
+    std::fill_n(w.z_prev.begin() + static_cast<std::ptrdiff_t>(agent * hp.stoch), hp.stoch, -1);
     zero(w.a_prev, hp.action_input_dim());
     const auto& reset_hid = model_->impl().reset_hid;
     std::copy(reset_hid.begin(), reset_hid.end(), Workspace::at(w.hid_prev, agent, hp.deter));
@@ -286,11 +290,16 @@ class Pass {
         l.matrix.prepare(x, xs, n_, w_.words.data(), w_.words_stride, w_.xscale.data());
     }
     // Multiplies the prepared input (which must have l's width and precision), adds `add` (per agent, stride
-    // `as`) when given, and applies norm + SiLU.
-    void multiply(const detail::DenseLayer& l, float* y, std::size_t ys, const float* add = nullptr,
-                  std::size_t as = 0) {
-        l.matrix.multiply(w_.words.data(), w_.words_stride, w_.xscale.data(), n_, y, ys, add, as);
-        if (l.norm()) m_.norm_silu(y, ys, n_, l.matrix.rows(), l.norm_scale.data(), detail::kNormEps);
+    // `as`) when given and the one-hot columns of the latents `z` (stoch per agent), and applies norm + SiLU.
+    void multiply(const detail::DenseLayer& l, float* y, std::size_t ys, const float* add = nullptr, std::size_t as = 0,
+                  const std::int32_t* z = nullptr) {
+        const bool matrix = l.matrix.rows() > 0;
+        if (matrix) l.matrix.multiply(w_.words.data(), w_.words_stride, w_.xscale.data(), n_, y, ys, add, as);
+        if (!l.onehot.empty()) {
+            const std::size_t S = hp_.stoch;
+            l.onehot.gather(z, S, hp_.stoch, n_, matrix ? y : l.bias.data(), matrix ? ys : 0, y, ys);
+        }
+        if (l.norm()) m_.norm_silu(y, ys, n_, l.rows(), l.norm_scale.data(), detail::kNormEps);
     }
 
     // y = blocks(own slices of x) [+ add] [+ shared(common)], then RMSNorm + SiLU when the layer has it.
@@ -318,7 +327,7 @@ class Pass {
     void core() {
         const std::size_t D = hp_.deter, H = hp_.hidden, G = hp_.blocks, Dg = D / G;
         dense(m_.dynin[0], w_.h.data(), D, w_.core_x.data(), 3 * H);
-        dense(m_.dynin[1], w_.z.data(), hp_.latent_dim(), w_.core_x.data() + H, 3 * H);
+        multiply(m_.dynin[1], w_.core_x.data() + H, 3 * H, nullptr, 0, w_.z_prev.data());  // one-hot z_{t-1}
         dense(m_.dynin[2], w_.a_prev.data(), hp_.action_input_dim(), w_.core_x.data() + 2 * H, 3 * H);
         // Block g reads [h_{t-1}[g] | x0 x1 x2 | N(dynin3(ê_{t-1}))]: its own slice of h, the branches shared by all
         // blocks, and the instruction branch, whose product (with the bias) is the cached hid_prev.
@@ -410,23 +419,20 @@ class Pass {
         for (int b = 0; b < n_; ++b) std::memcpy(out + b * out_stride, in + b * m_.max_fmap, flat * sizeof(float));
     }
 
-    // q(z_t | h_t, o_t, e_t), then z_t sampled (or its mode) into feat[:, D : D + S*C].
+    // q(z_t | h_t, o_t, e_t), then z_t sampled (or its mode) into z_new.
     void posterior() {
         const std::size_t D = hp_.deter, H = hp_.hidden, T = hp_.token_dim(), pin = D + T;
         const int S = hp_.stoch, C = hp_.classes, SC = S * C;
-        const std::size_t F = D + SC;
         for (int b = 0; b < n_; ++b) {
             std::memcpy(w_.post_in.data() + b * pin, w_.h_new.data() + b * D, D * sizeof(float));
-            std::memcpy(w_.feat.data() + b * F, w_.h_new.data() + b * D, D * sizeof(float));
         }
         prepare(m_.post0, w_.post_in.data(), pin);
         multiply(m_.post0, w_.post_h.data(), H, w_.cond_post.data(), H);  // + the ê columns' cached term
         dense(m_.post_out, w_.post_h.data(), H, w_.logits.data(), SC);
         for (int b = 0; b < n_; ++b) {
-            float* z = w_.feat.data() + b * F + D;
+            std::int32_t* z = w_.z_new.data() + b * S;
             float* probs = w_.logits.data() + b * SC;
             m_.softmax_mix(probs, S, C, hp_.unimix);
-            std::fill_n(z, SC, 0.0f);
             for (int s = 0; s < S; ++s) {
                 const float* p = probs + s * C;
                 int k = 0;
@@ -434,19 +440,20 @@ class Pass {
                     k = argmax(p, C);
                 else if (w_.valid[b])
                     k = sample(p, C, w_.rng[b].uniform());
-                z[s * C + k] = 1.0f;
+                z[s] = s * C + k;  // the column of latent s's class
             }
         }
     }
 
-    // Actor, stop and (optionally) value heads on (h_t, z_t, ê_t): feat holds (h_t, z_t), the ê columns' products
-    // are the cached terms.
+    // Actor, stop and (optionally) value heads on (h_t, z_t, ê_t): products with h_t, the one-hot columns of z_t,
+    // and the ê columns' cached terms.
     void heads(bool with_value) {
-        const std::size_t F = hp_.deter + hp_.latent_dim(), U = hp_.units;
-        prepare(m_.actor[0], w_.feat.data(), F);
-        multiply(m_.actor[0], w_.actor_a.data(), U, w_.cond_actor.data(), U);
-        multiply(m_.stop[0], w_.stop_a.data(), U, w_.cond_stop.data(), U);
-        if (with_value) multiply(m_.value[0], w_.value_a.data(), U, w_.cond_value.data(), U);
+        const std::size_t D = hp_.deter, U = hp_.units;
+        const std::int32_t* z = w_.z_new.data();
+        prepare(m_.actor[0], w_.h_new.data(), D);
+        multiply(m_.actor[0], w_.actor_a.data(), U, w_.cond_actor.data(), U, z);
+        multiply(m_.stop[0], w_.stop_a.data(), U, w_.cond_stop.data(), U, z);
+        if (with_value) multiply(m_.value[0], w_.value_a.data(), U, w_.cond_value.data(), U, z);
         auto mlp = [&](const std::vector<detail::DenseLayer>& layers, const detail::DenseLayer& out, float* a, float* b,
                        float* y, std::size_t ys) {
             for (std::size_t i = 1; i < layers.size(); ++i) {
@@ -534,7 +541,7 @@ StepStatus Controller::step_batch(const Observation* observations, const Setpoin
     }
     const Model::Impl& m = model_->impl();
     const HyperParams& hp = m.hp;
-    const std::size_t E = hp.embed_dim, H = hp.hidden, U = hp.units, D = hp.deter, SC = hp.latent_dim(), F = D + SC;
+    const std::size_t E = hp.embed_dim, H = hp.hidden, U = hp.units, D = hp.deter, SC = hp.latent_dim();
     const detail::TermScratch scratch{w.words.data(), w.xscale.data(), w.term_ehat.data(), w.term_x3.data()};
     StepStatus first = StepStatus::ok;
     for (std::size_t b = 0; b < w.n; ++b) {
@@ -599,7 +606,12 @@ StepStatus Controller::step_batch(const Observation* observations, const Setpoin
         }
         // Commit the new latent state.
         std::memcpy(w.h.data() + b * D, w.h_new.data() + b * D, D * sizeof(float));
-        std::memcpy(w.z.data() + b * SC, w.feat.data() + b * F + D, SC * sizeof(float));
+        const std::size_t S = hp.stoch;
+        std::copy_n(w.z_new.begin() + static_cast<std::ptrdiff_t>(b * S), S,
+                    w.z_prev.begin() + static_cast<std::ptrdiff_t>(b * S));
+        float* z = Workspace::at(w.z, b, SC);
+        std::fill_n(z, SC, 0.0f);
+        for (std::size_t s = 0; s < S; ++s) z[w.z_prev[b * S + s]] = 1.0f;
         if (w.hid_stale[b]) {
             // The next step's core reads this step's ê through its term.
             std::memcpy(Workspace::at(w.hid_prev, b, D), Workspace::at(w.cond_hid, b, D), D * sizeof(float));

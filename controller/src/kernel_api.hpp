@@ -45,6 +45,22 @@ using MatmulSig = void(const MatView& w, const std::uint32_t* x, std::size_t xs,
                        float* y, std::size_t ys, const float* add, std::size_t as);
 using MatmulFn = MatmulSig*;
 
+/// Weight columns whose inputs are one-hot (z_t: one class per latent), stored column by column so that a
+/// product reads only the columns whose input is 1. Column j holds `rows` weights, padded to `padded_rows` (a
+/// multiple of 16), as fp32, bf16 or int8 (int8: times the row's scale).
+struct ColumnsView {
+    const std::uint8_t* data;  ///< columns * padded_rows elements, 64-byte aligned
+    const float* scale;        ///< int8: per-row scale, padded_rows floats (else null)
+    int rows;
+    int padded_rows;
+};
+
+/// y[b * ys + r] = base[b * bs + r] + the sum over s < count of column idx[b * is + s] (a negative index adds
+/// nothing) for r < rows, b < batch. `base` may alias `y`; bs = 0 gives every item the same base (a bias).
+using GatherSig = void(const ColumnsView& c, const std::int32_t* idx, std::size_t is, int count, int batch,
+                       const float* base, std::size_t bs, float* y, std::size_t ys);
+using GatherFn = GatherSig*;
+
 /// Converts `batch` rows of `cols` floats (stride `in_stride`) into activation words (stride `xs` words,
 /// ksteps = words per row, padding words neutral) and writes int8_blocks(ksteps) scales per row (int8 only).
 using PrepareSig = void(const float* in, std::size_t in_stride, int cols, int batch, std::uint32_t* x, std::size_t xs,
@@ -69,9 +85,13 @@ MatmulSig matmul_int8_portable;
 PrepareSig prepare_f32_portable;
 PrepareSig prepare_bf16_portable;
 PrepareSig prepare_int8_portable;
+GatherSig gather_f32_portable;
+GatherSig gather_bf16_portable;
+GatherSig gather_int8_portable;
 
 #if defined(I2A_HAVE_AVX512_F32)
 MatmulSig matmul_f32_avx512;
+GatherSig gather_f32_avx512;
 void norm_silu_avx512(float* y, std::size_t ys, int rows, int n, const float* scale, float eps);
 void gru_avx512(const float* gates, const float* h, float* out, int n);
 void softmax_mix_avx512(float* x, int groups, int classes, float unimix);
@@ -80,10 +100,12 @@ void symlog_avx512(const float* in, float* out, int n);
 #if defined(I2A_HAVE_AVX512_BF16)
 MatmulSig matmul_bf16_avx512;
 PrepareSig prepare_bf16_avx512;
+GatherSig gather_bf16_avx512;
 #endif
 #if defined(I2A_HAVE_AVX512_INT8)
 MatmulSig matmul_int8_avx512;
 PrepareSig prepare_int8_avx512;
+GatherSig gather_int8_avx512;
 #endif
 
 }  // namespace i2a::controller::detail

@@ -30,6 +30,28 @@ void matmul_bf16_avx512(const MatView& w, const std::uint32_t* x, std::size_t xs
     matmul_driver<OpBf16>(w, x, xs, xscale, batch, y, ys, add, as);
 }
 
+namespace {
+
+struct LoadBf16 {
+    using Acc = __m512;
+    static constexpr int kBytes = 2;
+    static __m512 zero() { return _mm512_setzero_ps(); }
+    // bf16 is the top half of an fp32: widen the 16-bit words and shift them up.
+    static __m512 row16(const std::uint8_t* col, int r) {
+        const __m256i h = _mm256_load_si256(reinterpret_cast<const __m256i*>(col + 2 * r));
+        return _mm512_castsi512_ps(_mm512_slli_epi32(_mm512_cvtepu16_epi32(h), 16));
+    }
+    static __m512 add(__m512 a, __m512 b) { return _mm512_add_ps(a, b); }
+    static __m512 finish(__m512 acc, const ColumnsView&, int) { return acc; }
+};
+
+}  // namespace
+
+void gather_bf16_avx512(const ColumnsView& c, const std::int32_t* idx, std::size_t is, int count, int batch,
+                        const float* base, std::size_t bs, float* y, std::size_t ys) {
+    gather_driver<LoadBf16>(c, idx, is, count, batch, base, bs, y, ys);
+}
+
 void prepare_bf16_avx512(const float* in, std::size_t in_stride, int cols, int batch, std::uint32_t* x, std::size_t xs,
                          int ksteps, float*) {
     for (int b = 0; b < batch; ++b) {

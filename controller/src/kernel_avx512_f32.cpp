@@ -188,6 +188,26 @@ void softmax_mix_avx512(float* x, int groups, int classes, float unimix) {
     }
 }
 
+namespace {
+
+struct LoadF32 {
+    using Acc = __m512;
+    static constexpr int kBytes = 4;
+    static __m512 zero() { return _mm512_setzero_ps(); }
+    static __m512 row16(const std::uint8_t* col, int r) {
+        return _mm512_load_ps(reinterpret_cast<const float*>(col) + r);
+    }
+    static __m512 add(__m512 a, __m512 b) { return _mm512_add_ps(a, b); }
+    static __m512 finish(__m512 acc, const ColumnsView&, int) { return acc; }
+};
+
+}  // namespace
+
+void gather_f32_avx512(const ColumnsView& c, const std::int32_t* idx, std::size_t is, int count, int batch,
+                       const float* base, std::size_t bs, float* y, std::size_t ys) {
+    gather_driver<LoadF32>(c, idx, is, count, batch, base, bs, y, ys);
+}
+
 void matmul_f32_avx512(const MatView& w, const std::uint32_t* x, std::size_t xs, const float* xscale, int batch,
                        float* y, std::size_t ys, const float* add, std::size_t as) {
     matmul_driver<OpF32>(w, x, xs, xscale, batch, y, ys, add, as);

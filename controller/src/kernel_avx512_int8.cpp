@@ -34,6 +34,29 @@ struct OpInt8 {
 
 }  // namespace
 
+namespace {
+
+struct LoadInt8 {
+    using Acc = __m512i;
+    static constexpr int kBytes = 1;
+    static __m512i zero() { return _mm512_setzero_si512(); }
+    static __m512i row16(const std::uint8_t* col, int r) {
+        return _mm512_cvtepi8_epi32(_mm_load_si128(reinterpret_cast<const __m128i*>(col + r)));
+    }
+    static __m512i add(__m512i a, __m512i b) { return _mm512_add_epi32(a, b); }
+    // The exact integer sum times the row's scale.
+    static __m512 finish(__m512i acc, const ColumnsView& c, int r) {
+        return _mm512_mul_ps(_mm512_cvtepi32_ps(acc), _mm512_load_ps(c.scale + r));
+    }
+};
+
+}  // namespace
+
+void gather_int8_avx512(const ColumnsView& c, const std::int32_t* idx, std::size_t is, int count, int batch,
+                        const float* base, std::size_t bs, float* y, std::size_t ys) {
+    gather_driver<LoadInt8>(c, idx, is, count, batch, base, bs, y, ys);
+}
+
 void matmul_int8_avx512(const MatView& w, const std::uint32_t* x, std::size_t xs, const float* xscale, int batch,
                         float* y, std::size_t ys, const float* add, std::size_t as) {
     matmul_driver<OpInt8>(w, x, xs, xscale, batch, y, ys, add, as);

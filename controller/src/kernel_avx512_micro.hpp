@@ -161,5 +161,40 @@ inline void matmul_driver(const MatView& w, const std::uint32_t* x, std::size_t 
     }
 }
 
+// One-hot columns: Load::row16(column, r) widens 16 weights of a column to fp32 (fp32, bf16) or int32 (int8), Load
+// accumulates them (exactly, for int8) and Load::finish turns 16 sums into floats. Up to 8 vectors of rows at a
+// time, so that each chosen column is read as one contiguous run.
+template <class Load>
+inline void gather_driver(const ColumnsView& c, const std::int32_t* idx, std::size_t is, int count, int batch,
+                          const float* base, std::size_t bs, float* y, std::size_t ys) {
+    for (int b = 0; b < batch; ++b) {
+        const std::int32_t* ib = idx + b * is;
+        for (int r0 = 0; r0 < c.rows; r0 += 128) {
+            const int vectors = (c.rows - r0 + 15) / 16 < 8 ? (c.rows - r0 + 15) / 16 : 8;
+            typename Load::Acc acc[8];
+#pragma GCC unroll 8
+            for (int v = 0; v < 8; ++v) acc[v] = Load::zero();
+            for (int s = 0; s < count; ++s) {
+                if (ib[s] < 0) continue;
+                const std::uint8_t* col = c.data + static_cast<std::size_t>(ib[s]) * c.padded_rows * Load::kBytes;
+#pragma GCC unroll 8
+                for (int v = 0; v < 8; ++v) {
+                    if (v < vectors) acc[v] = Load::add(acc[v], Load::row16(col, r0 + 16 * v));
+                }
+            }
+#pragma GCC unroll 8
+            for (int v = 0; v < 8; ++v) {
+                if (v >= vectors) break;
+                const int r = r0 + 16 * v;
+                const __mmask16 mask = c.rows - r >= 16 ? static_cast<__mmask16>(0xffff)
+                                                        : static_cast<__mmask16>((1u << (c.rows - r)) - 1u);
+                const __m512 sum = Load::finish(acc[v], c, r);
+                _mm512_mask_storeu_ps(y + b * ys + r, mask,
+                                      _mm512_add_ps(_mm512_maskz_loadu_ps(mask, base + b * bs + r), sum));
+            }
+        }
+    }
+}
+
 }  // namespace
 }  // namespace i2a::controller::detail

@@ -176,6 +176,120 @@ void prepare_int8_portable(const float* in, std::size_t in_stride, int cols, int
     }
 }
 
+namespace {
+
+struct KernelSet {
+    MatmulFn matmul;
+    PrepareFn prepare;
+    GatherFn gather;
+    bool simd;
+};
+
+// The kernels of a precision: AVX-512 when allowed and the processor has the instructions, else portable.
+KernelSet kernels_for(Precision precision, bool allow_simd) {
+    const CpuKernels& cpu = cpu_kernels();
+    (void)cpu;
+    (void)allow_simd;
+    switch (precision) {
+        case Precision::bf16:
+#if defined(I2A_HAVE_AVX512_BF16)
+            if (allow_simd && cpu.bf16) return {matmul_bf16_avx512, prepare_bf16_avx512, gather_bf16_avx512, true};
+#endif
+            return {matmul_bf16_portable, prepare_bf16_portable, gather_bf16_portable, false};
+        case Precision::int8:
+#if defined(I2A_HAVE_AVX512_INT8)
+            if (allow_simd && cpu.int8) return {matmul_int8_avx512, prepare_int8_avx512, gather_int8_avx512, true};
+#endif
+            return {matmul_int8_portable, prepare_int8_portable, gather_int8_portable, false};
+        case Precision::fp32:
+            break;
+    }
+#if defined(I2A_HAVE_AVX512_F32)
+    if (allow_simd && cpu.f32) return {matmul_f32_avx512, prepare_f32_portable, gather_f32_avx512, true};
+#endif
+    return {matmul_f32_portable, prepare_f32_portable, gather_f32_portable, false};
+}
+
+// Column sums in the same order as the AVX-512 gathers (latent by latent, fp32 or exact int32 per row).
+template <class Weight, class Finish>
+void portable_gather(const ColumnsView& c, const std::int32_t* idx, std::size_t is, int count, int batch,
+                     const float* base, std::size_t bs, float* y, std::size_t ys, Weight weight, Finish finish) {
+    for (int b = 0; b < batch; ++b) {
+        for (int r = 0; r < c.rows; ++r) {
+            decltype(weight(0, 0)) acc = 0;
+            for (int s = 0; s < count; ++s) {
+                const std::int32_t j = idx[b * is + s];
+                if (j >= 0) acc += weight(static_cast<std::size_t>(j) * c.padded_rows + r, r);
+            }
+            y[b * ys + r] = base[b * bs + r] + finish(acc, r);
+        }
+    }
+}
+
+}  // namespace
+
+void gather_f32_portable(const ColumnsView& c, const std::int32_t* idx, std::size_t is, int count, int batch,
+                         const float* base, std::size_t bs, float* y, std::size_t ys) {
+    const auto* w = reinterpret_cast<const float*>(c.data);
+    portable_gather(
+        c, idx, is, count, batch, base, bs, y, ys, [w](std::size_t i, int) { return w[i]; },
+        [](float acc, int) { return acc; });
+}
+
+void gather_bf16_portable(const ColumnsView& c, const std::int32_t* idx, std::size_t is, int count, int batch,
+                          const float* base, std::size_t bs, float* y, std::size_t ys) {
+    const auto* w = reinterpret_cast<const std::uint16_t*>(c.data);
+    portable_gather(
+        c, idx, is, count, batch, base, bs, y, ys, [w](std::size_t i, int) { return from_bf16(w[i]); },
+        [](float acc, int) { return acc; });
+}
+
+void gather_int8_portable(const ColumnsView& c, const std::int32_t* idx, std::size_t is, int count, int batch,
+                          const float* base, std::size_t bs, float* y, std::size_t ys) {
+    const auto* w = reinterpret_cast<const std::int8_t*>(c.data);
+    portable_gather(
+        c, idx, is, count, batch, base, bs, y, ys, [w](std::size_t i, int) { return static_cast<std::int32_t>(w[i]); },
+        [&c](std::int32_t acc, int r) { return static_cast<float>(acc) * c.scale[r]; });
+}
+
+OneHotColumns::OneHotColumns(const float* w, int rows, int cols, std::size_t row_stride, Precision precision,
+                             bool allow_simd)
+    : rows_(rows), cols_(cols), padded_rows_((rows + 15) / 16 * 16) {
+    const std::size_t elt = precision == Precision::fp32 ? 4 : precision == Precision::bf16 ? 2 : 1;
+    data_.assign(static_cast<std::size_t>(cols) * padded_rows_ * elt, 0);
+    auto weight = [&](int r, int c) { return w[r * row_stride + c]; };
+    const std::size_t pr = static_cast<std::size_t>(padded_rows_);
+    switch (precision) {
+        case Precision::fp32:
+            for (int c = 0; c < cols; ++c)
+                for (int r = 0; r < rows; ++r) reinterpret_cast<float*>(data_.data())[c * pr + r] = weight(r, c);
+            break;
+        case Precision::bf16:
+            for (int c = 0; c < cols; ++c)
+                for (int r = 0; r < rows; ++r)
+                    reinterpret_cast<std::uint16_t*>(data_.data())[c * pr + r] = to_bf16(weight(r, c));
+            break;
+        case Precision::int8:
+            // Per row over these columns only, as for a packed matrix (symmetric, max|w| / 127).
+            scale_.assign(pr, 0.0f);
+            for (int r = 0; r < rows; ++r) {
+                float amax = 0.0f;
+                for (int c = 0; c < cols; ++c) amax = std::max(amax, std::fabs(weight(r, c)));
+                scale_[r] = amax > 0.0f ? amax / 127.0f : 1.0f;
+                for (int c = 0; c < cols; ++c) {
+                    reinterpret_cast<std::int8_t*>(data_.data())[c * pr + r] =
+                        static_cast<std::int8_t>(std::clamp(std::nearbyint(weight(r, c) / scale_[r]), -127.0f, 127.0f));
+                }
+            }
+            break;
+    }
+    gather_ = kernels_for(precision, allow_simd).gather;
+}
+
+std::size_t OneHotColumns::bytes_per_column() const noexcept {
+    return cols_ == 0 ? 0 : data_.size() / static_cast<std::size_t>(cols_);
+}
+
 PackedMatrix::PackedMatrix(const float* w, int rows, int cols, std::size_t row_stride, const float* bias,
                            Precision precision, bool allow_simd)
     : precision_(precision), rows_(rows), cols_(cols), panels_((rows + 15) / 16), ksteps_(ksteps_for(precision, cols)) {
@@ -219,32 +333,10 @@ PackedMatrix::PackedMatrix(const float* w, int rows, int cols, std::size_t row_s
             break;
         }
     }
-    const CpuKernels& cpu = cpu_kernels();
-    switch (precision) {
-        case Precision::fp32:
-            matmul_ = matmul_f32_portable;
-            prepare_ = prepare_f32_portable;
-#if defined(I2A_HAVE_AVX512_F32)
-            if (allow_simd && cpu.f32) matmul_ = matmul_f32_avx512, simd_ = true;
-#endif
-            break;
-        case Precision::bf16:
-            matmul_ = matmul_bf16_portable;
-            prepare_ = prepare_bf16_portable;
-#if defined(I2A_HAVE_AVX512_BF16)
-            if (allow_simd && cpu.bf16) matmul_ = matmul_bf16_avx512, prepare_ = prepare_bf16_avx512, simd_ = true;
-#endif
-            break;
-        case Precision::int8:
-            matmul_ = matmul_int8_portable;
-            prepare_ = prepare_int8_portable;
-#if defined(I2A_HAVE_AVX512_INT8)
-            if (allow_simd && cpu.int8) matmul_ = matmul_int8_avx512, prepare_ = prepare_int8_avx512, simd_ = true;
-#endif
-            break;
-    }
-    (void)cpu;
-    (void)allow_simd;
+    const KernelSet k = kernels_for(precision, allow_simd);
+    matmul_ = k.matmul;
+    prepare_ = k.prepare;
+    simd_ = k.simd;
 }
 
 MatView PackedMatrix::view() const noexcept {

@@ -99,6 +99,36 @@ class PackedMatrix {
     PrepareFn prepare_ = nullptr;
 };
 
+/// Weight columns fed by one-hot inputs, stored column by column (see ColumnsView in kernel_api.hpp).
+class OneHotColumns {
+  public:
+    OneHotColumns() = default;
+    /// Stores rows x cols weights `w` (row r at w + r * row_stride).
+    OneHotColumns(const float* w, int rows, int cols, std::size_t row_stride, Precision precision, bool allow_simd);
+
+    int rows() const noexcept { return rows_; }
+    int cols() const noexcept { return cols_; }
+    bool empty() const noexcept { return cols_ == 0; }
+    /// Bytes of one column (padding included); int8 also reads the rows' scales once per product.
+    std::size_t bytes_per_column() const noexcept;
+    std::size_t scale_bytes() const noexcept { return scale_.size() * sizeof(float); }
+
+    /// y = base + the columns listed in idx (see GatherSig).
+    void gather(const std::int32_t* idx, std::size_t is, int count, int batch, const float* base, std::size_t bs,
+                float* y, std::size_t ys) const noexcept {
+        gather_(ColumnsView{data_.data(), scale_.empty() ? nullptr : scale_.data(), rows_, padded_rows_}, idx, is,
+                count, batch, base, bs, y, ys);
+    }
+
+  private:
+    int rows_ = 0;
+    int cols_ = 0;
+    int padded_rows_ = 0;
+    AlignedVector<std::uint8_t> data_;
+    AlignedVector<float> scale_;
+    GatherFn gather_ = nullptr;
+};
+
 /// Round-to-nearest-even fp32 -> bf16 bits (the same rounding as VCVTNE2PS2BF16).
 std::uint16_t to_bf16(float f) noexcept;
 float from_bf16(std::uint16_t v) noexcept;

@@ -13,6 +13,7 @@ using detail::AlignedVector;
 using detail::BlockLayer;
 using detail::ConvLayer;
 using detail::DenseLayer;
+using detail::OneHotColumns;
 using detail::PackedMatrix;
 
 const char* to_string(Precision precision) noexcept {
@@ -62,13 +63,29 @@ struct Packer {
         return m;
     }
 
-    DenseLayer dense(const detail::LayerSpec& l) { return DenseLayer{columns(l, 0, l.in, true), norm_of(l)}; }
+    DenseLayer dense(const detail::LayerSpec& l) { return DenseLayer{columns(l, 0, l.in, true), {}, norm_of(l), {}}; }
+
+    // Columns [c0, c1) of a dense layer as one-hot columns.
+    OneHotColumns onehot(const detail::LayerSpec& l, int c0, int c1) {
+        return OneHotColumns(w.at(l.name + ".weight").data.data() + c0, l.out, c1 - c0, static_cast<std::size_t>(l.in),
+                             options.precision, options.allow_simd);
+    }
+
+    // A layer whose whole input is one-hot (dynin1 reads z_{t-1}).
+    DenseLayer onehot_layer(const detail::LayerSpec& l) {
+        return DenseLayer{PackedMatrix(), onehot(l, 0, l.in), norm_of(l), copy_of(w.at(l.name + ".bias"))};
+    }
 
     // A layer whose input ends with `tail` columns that only the conditioning embedding feeds: the step keeps
-    // the other columns (no bias: the cached term carries it), `tail_part` receives the tail with the bias.
-    DenseLayer dense_without_tail(const detail::LayerSpec& l, int tail, PackedMatrix& tail_part) {
+    // the other columns (no bias: the cached term carries it), `tail_part` receives the tail with the bias. The
+    // `latents` columns just before the tail are one-hot (z_t).
+    DenseLayer dense_without_tail(const detail::LayerSpec& l, int tail, PackedMatrix& tail_part, int latents = 0) {
         tail_part = columns(l, l.in - tail, l.in, true);
-        return DenseLayer{columns(l, 0, l.in - tail, false), norm_of(l)};
+        const int dense_in = l.in - tail - latents;
+        return DenseLayer{columns(l, 0, dense_in, false),
+                          latents > 0 ? onehot(l, dense_in, dense_in + latents) : OneHotColumns(),
+                          norm_of(l),
+                          {}};
     }
 
     // Block g reads [own slice (own_in) | shared (shared_in) | rest]: the blocks keep their own columns, the
@@ -126,9 +143,9 @@ std::shared_ptr<const Model> Model::create(const HyperParams& hp, const Weights&
     int img_w = hp.image_width, img_h = hp.image_height;
     Impl& m = *impl;
     const std::map<std::string, DenseLayer*> single = {
-        {"lang.proj", &m.instr.lang_proj}, {"rssm.dynin0", &m.dynin[0]},     {"rssm.dynin1", &m.dynin[1]},
-        {"rssm.dynin2", &m.dynin[2]},      {"rssm.dynin3", &m.instr.dynin3}, {"rssm.post.out", &m.post_out},
-        {"actor.out", &m.actor_out},       {"stop.out", &m.stop_out},        {"value.out", &m.value_out}};
+        {"lang.proj", &m.instr.lang_proj}, {"rssm.dynin0", &m.dynin[0]},   {"rssm.dynin2", &m.dynin[2]},
+        {"rssm.dynin3", &m.instr.dynin3},  {"rssm.post.out", &m.post_out}, {"actor.out", &m.actor_out},
+        {"stop.out", &m.stop_out},         {"value.out", &m.value_out}};
     // Layers whose last `hidden` input columns are ê: split into the per-step part and the instruction part.
     const std::map<std::string, std::pair<DenseLayer*, PackedMatrix*>> conditioned = {
         {"rssm.post.0", {&m.post0, &m.instr.post}}};
@@ -163,6 +180,10 @@ std::shared_ptr<const Model> Model::create(const HyperParams& hp, const Weights&
             pk.track(m.instr.hid);
             continue;
         }
+        if (n == "rssm.dynin1") {
+            m.dynin[1] = pk.onehot_layer(l);
+            continue;
+        }
         if (n == "rssm.dyngru") {
             m.dyngru = pk.block(l, l.in / l.groups, 0, true);
             continue;
@@ -179,8 +200,10 @@ std::shared_ptr<const Model> Model::create(const HyperParams& hp, const Weights&
         for (const auto& [prefix, stack] : stacks) {
             if (n.rfind(prefix, 0) == 0) {
                 const auto first = first_of_stack.find(n);
-                stack->push_back(first != first_of_stack.end() ? pk.dense_without_tail(l, hp.hidden, *first->second)
-                                                               : pk.dense(l));
+                // The heads' first layers read [h_t | z_t | ê_t].
+                stack->push_back(first != first_of_stack.end()
+                                     ? pk.dense_without_tail(l, hp.hidden, *first->second, hp.latent_dim())
+                                     : pk.dense(l));
                 placed = true;
                 break;
             }
@@ -256,11 +279,15 @@ const char* Model::kernel_name() const noexcept { return impl_->kernel_name.c_st
 
 namespace {
 
-// Calls f(matrix, norm_scale_floats, uses) for every matrix a step reads (`uses`: how many products per
-// agent: output pixels for a convolution, 1 otherwise).
-template <class F>
-void for_each_step_matrix(const Model::Impl& m, bool with_value, F f) {
-    auto dense = [&f](const DenseLayer& l) { f(l.matrix, l.norm_scale.size(), 1u); };
+// Calls f(matrix, norm_scale_floats, uses) for every matrix a step reads (`uses`: how many products per agent:
+// output pixels for a convolution, 1 otherwise) and g(columns, other_floats) for its one-hot columns
+// (other_floats: the bias and norm scale of a layer that has no matrix).
+template <class F, class G>
+void for_each_step_matrix(const Model::Impl& m, bool with_value, F f, G g) {
+    auto dense = [&f, &g](const DenseLayer& l) {
+        if (l.matrix.rows() > 0) f(l.matrix, l.norm_scale.size(), 1u);
+        if (!l.onehot.empty()) g(l.onehot, l.matrix.rows() > 0 ? 0 : l.bias.size() + l.norm_scale.size());
+    };
     auto stack = [&dense](const std::vector<DenseLayer>& v) {
         for (const auto& l : v) dense(l);
     };
@@ -288,19 +315,29 @@ void for_each_step_matrix(const Model::Impl& m, bool with_value, F f) {
 
 }  // namespace
 
-std::size_t Model::step_weight_bytes(bool with_value) const noexcept {
+std::size_t Model::step_weight_bytes(bool with_value, std::size_t batch) const noexcept {
     std::size_t bytes = 0;
-    for_each_step_matrix(*impl_, with_value, [&bytes](const PackedMatrix& mat, std::size_t norm, unsigned) {
-        bytes += mat.bytes() + norm * sizeof(float);
-    });
+    // One column per latent and agent, at most every column once.
+    const std::size_t columns = std::min(std::max<std::size_t>(batch, 1) * static_cast<std::size_t>(impl_->hp.stoch),
+                                         static_cast<std::size_t>(impl_->hp.latent_dim()));
+    for_each_step_matrix(
+        *impl_, with_value,
+        [&bytes](const PackedMatrix& mat, std::size_t norm, unsigned) { bytes += mat.bytes() + norm * sizeof(float); },
+        [&bytes, columns](const detail::OneHotColumns& c, std::size_t other) {
+            bytes += columns * c.bytes_per_column() + c.scale_bytes() + other * sizeof(float);
+        });
     return bytes;
 }
 
 std::uint64_t Model::step_flops(bool with_value) const noexcept {
-    std::uint64_t macs = 0;
-    for_each_step_matrix(*impl_, with_value,
-                         [&macs](const PackedMatrix& mat, std::size_t, unsigned uses) { macs += mat.macs() * uses; });
-    return 2 * macs;
+    std::uint64_t macs = 0, adds = 0;
+    const auto stoch = static_cast<std::uint64_t>(impl_->hp.stoch);
+    for_each_step_matrix(
+        *impl_, with_value, [&macs](const PackedMatrix& mat, std::size_t, unsigned uses) { macs += mat.macs() * uses; },
+        [&adds, stoch](const detail::OneHotColumns& c, std::size_t) {
+            adds += stoch * static_cast<std::uint64_t>(c.rows());
+        });
+    return 2 * macs + adds;
 }
 
 }  // namespace i2a::controller

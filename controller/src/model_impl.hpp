@@ -19,10 +19,17 @@ void softmax_mix_eigen(float* x, int groups, int classes, float unimix);
 void symlog_eigen(const float* in, float* out, int n);
 
 /// A dense layer y = W x + b, optionally followed by RMSNorm (learned scale) and SiLU.
+///
+/// When the input ends with the one-hot latents z (stoch x classes, one 1 per latent), those columns are kept
+/// as `onehot` and the product adds the chosen columns instead of multiplying by zeros. A layer whose whole
+/// input is z has an empty `matrix` and its bias in `bias`.
 struct DenseLayer {
     PackedMatrix matrix;
+    OneHotColumns onehot;
     AlignedVector<float> norm_scale;  ///< empty: no norm and no activation
+    AlignedVector<float> bias;        ///< only when `matrix` is empty
     bool norm() const noexcept { return !norm_scale.empty(); }
+    int rows() const noexcept { return matrix.rows() > 0 ? matrix.rows() : onehot.rows(); }
 };
 
 /// A block-diagonal layer: block g maps its own input slice to its own output slice; RMSNorm (when present)
@@ -103,12 +110,13 @@ struct Model::Impl {
     detail::AlignedVector<float> null_embedding;
     std::vector<detail::DenseLayer> enc;
     std::vector<detail::ConvLayer> cnn;
-    detail::DenseLayer dynin[3];  ///< from h, z and the previous action (the fourth branch is in `instr`)
+    detail::DenseLayer dynin[3];  ///< from h, z (one-hot columns only) and the previous action (the fourth
+                                  ///< branch is in `instr`)
     detail::BlockLayer dynhid;    ///< own slices of h and the first three branches; bias in instr.hid
     detail::BlockLayer dyngru;
     detail::DenseLayer post0;  ///< columns of [h | tokens]; the ê columns and the bias are in instr.post
     detail::DenseLayer post_out;
-    std::vector<detail::DenseLayer> actor;  ///< actor[0]: columns of [h | z]; the rest in instr.actor
+    std::vector<detail::DenseLayer> actor;  ///< actor[0]: columns of h, z as one-hot columns; ê in instr.actor
     std::vector<detail::DenseLayer> stop;   ///< likewise
     std::vector<detail::DenseLayer> value;  ///< likewise
     detail::InstructionLayers instr;

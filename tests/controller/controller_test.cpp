@@ -406,15 +406,24 @@ TEST(Accounting, BytesAndFlops) {
     }
     // Columns that only the conditioning embedding feeds run when it changes, not per step: lang.proj, dynin3
     // and the columns of ê (or of N(dynin3(ê))) in rssm.dynhid, rssm.post.0, actor.0 and stop.0.
-    const std::size_t E = hp.embed_dim, H = hp.hidden, U = hp.units, D = hp.deter;
+    const std::size_t E = hp.embed_dim, H = hp.hidden, U = hp.units, D = hp.deter, S = hp.stoch;
+    const std::size_t SC = hp.latent_dim();
     macs -= E * H + H * H + D * H + H * H + 2 * U * H;
+    // The one-hot latents' columns (all of dynin1, z's columns of actor.0 and stop.0): one column per latent is
+    // added, no multiplication.
+    macs -= H * SC + 2 * U * SC;
+    const std::size_t adds = S * (H + 2 * U);
     const auto f32 = Model::create(hp, w), i8 = Model::create(hp, w, {Precision::int8, true});
-    EXPECT_EQ(f32->step_flops(), 2 * macs);
-    const std::size_t value_macs = static_cast<std::size_t>(hp.deter + hp.latent_dim()) * U +
-                                   static_cast<std::size_t>(hp.value_layers - 1) * U * U + U * hp.value_bins;
-    EXPECT_EQ(f32->step_flops(true), 2 * (macs + value_macs));
-    EXPECT_GE(f32->step_weight_bytes(), 4 * macs);
-    EXPECT_LT(f32->step_weight_bytes(), 4 * macs * 11 / 10);
+    EXPECT_EQ(f32->step_flops(), 2 * macs + adds);
+    const std::size_t value_macs = D * U + static_cast<std::size_t>(hp.value_layers - 1) * U * U + U * hp.value_bins;
+    EXPECT_EQ(f32->step_flops(true), 2 * (macs + value_macs) + adds + S * U);
+    // Bytes: the dense weights (4 per multiply-add, plus padding, biases and norm scales) and, per agent, one
+    // fp32 column of each one-hot part per latent, until every column is read.
+    const std::size_t onehot_column = 4 * (H + 2 * U);
+    EXPECT_GE(f32->step_weight_bytes(), 4 * macs + S * onehot_column);
+    EXPECT_LT(f32->step_weight_bytes(), (4 * macs + S * onehot_column) * 11 / 10);
+    EXPECT_EQ(f32->step_weight_bytes(false, 2) - f32->step_weight_bytes(), S * onehot_column);
+    EXPECT_EQ(f32->step_weight_bytes(false, 1000) - f32->step_weight_bytes(), (SC - S) * onehot_column);
     EXPECT_LT(i8->step_weight_bytes(), f32->step_weight_bytes() / 3);
 }
 

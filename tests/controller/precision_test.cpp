@@ -139,6 +139,47 @@ TEST(Kernels, SimdMatchesPortable) {
     }
 }
 
+// The one-hot column sums (the latents' columns) of each precision: AVX-512 against portable, on odd row counts,
+// more than 128 rows (several chunks), absent latents (-1), a shared bias as the base, and in place.
+TEST(Kernels, OneHotColumnsSimdMatchesPortable) {
+    std::mt19937_64 gen(6);
+    std::normal_distribution<float> nd(0.0f, 1.0f);
+    for (Precision p : {Precision::fp32, Precision::bf16, Precision::int8}) {
+        for (int rows : {1, 17, 200, 300}) {
+            constexpr int cols = 24, count = 6, batch = 3;
+            std::vector<float> wt(static_cast<std::size_t>(rows) * cols), bias(rows);
+            for (auto& v : wt) v = nd(gen);
+            for (auto& v : bias) v = nd(gen);
+            std::vector<std::int32_t> idx(batch * count);
+            for (int i = 0; i < batch * count; ++i) idx[i] = i % 5 == 4 ? -1 : static_cast<std::int32_t>(gen() % cols);
+            std::vector<float> y[2], in_place[2];
+            for (int simd = 0; simd < 2; ++simd) {
+                const detail::OneHotColumns c(wt.data(), rows, cols, cols, p, simd == 1);
+                y[simd].assign(static_cast<std::size_t>(batch) * (rows + 2), 7.0f);
+                c.gather(idx.data(), count, count, batch, bias.data(), 0, y[simd].data(), rows + 2);
+                in_place[simd] = y[simd];
+                c.gather(idx.data(), count, count, batch, in_place[simd].data(), rows + 2, in_place[simd].data(),
+                         rows + 2);
+            }
+            std::vector<double> ref(y[0].size(), 7.0);
+            for (int b = 0; b < batch; ++b)
+                for (int r = 0; r < rows; ++r) {
+                    ref[b * (rows + 2) + r] = bias[r];
+                    for (int s = 0; s < count; ++s) {
+                        const int j = idx[b * count + s];
+                        if (j >= 0) ref[b * (rows + 2) + r] += wt[static_cast<std::size_t>(r) * cols + j];
+                    }
+                }
+            const std::string what = std::string(to_string(p)) + " rows " + std::to_string(rows);
+            EXPECT_LT(normalised_error(y[1], y[0], y[0].size()), 1e-6) << what;
+            EXPECT_LT(normalised_error(in_place[1], in_place[0], y[0].size()), 1e-6) << what;
+            EXPECT_LT(normalised_error(y[0], ref, y[0].size()), p == Precision::fp32 ? 1e-6 : 3e-2) << what;
+            for (int b = 0; b < batch; ++b)
+                for (int k = 0; k < 2; ++k) EXPECT_EQ(y[1][b * (rows + 2) + rows + k], 7.0f) << what;
+        }
+    }
+}
+
 // The AVX-512 element-wise ops (polynomial exp and log, reciprocal by Newton step, in-vector group reductions)
 // against the Eigen ones on the shapes the presets use and on awkward ones.
 TEST(Kernels, ElementwiseSimdMatchesEigen) {

@@ -49,10 +49,13 @@ class Model {
     Precision precision() const noexcept;
     /// Name of the kernels in use, e.g. "avx512-vnni" or "portable".
     const char* kernel_name() const noexcept;
-    /// Bytes of packed weights one step reads (encoder, language projection, core, posterior, actor, stop;
-    /// plus the value head when `with_value`), including padding and quantisation scales.
-    std::size_t step_weight_bytes(bool with_value = false) const noexcept;
-    /// Floating-point operations of one agent's step: 2 x multiply-adds of those layers.
+    /// Bytes of packed weights one step of `batch` agents reads (encoder, core, posterior, actor, stop; plus the
+    /// value head when `with_value`), including padding and quantisation scales. Not the layers that read only
+    /// the conditioning embedding (they run when it changes), and of the columns fed by the one-hot latents z
+    /// only the chosen ones: one per latent and agent, at most all of them.
+    std::size_t step_weight_bytes(bool with_value = false, std::size_t batch = 1) const noexcept;
+    /// Floating-point operations of one agent's step: 2 x multiply-adds of those layers, plus one addition per
+    /// row of each chosen one-hot column.
     std::uint64_t step_flops(bool with_value = false) const noexcept;
 
     struct Impl;
