@@ -15,9 +15,13 @@
 namespace i2a::controller::detail {
 namespace {
 
-// How far ahead each panel stream is prefetched: the hardware prefetcher alone leaves the batched
-// (compute-heavy) loops waiting on DRAM when the weights do not fit in the last-level cache.
+// How far ahead each panel stream is prefetched, and from which batch on: the hardware prefetcher alone leaves the
+// batched (compute-heavy) loops waiting on DRAM when the weights do not fit in the last-level cache, but for one
+// or two items (eight panel streams, little work per byte) the software prefetches only compete with it. Measured
+// on a 25 MB int8 matrix: batch 1 streams 62-67 GB/s without them and 47-48 GB/s with them, batch 8 reaches 400
+// GOP/s without and 520-570 GOP/s with.
 constexpr int kPrefetchBytes = 4096;
+constexpr int kPrefetchMinBatch = 3;
 
 // P panels (16 rows each) x B batch items of accumulators. Each weight vector is loaded once and used B times;
 // each broadcast activation is used P times. The k range is cut into Op::kBlock blocks whose partial sums
@@ -56,7 +60,10 @@ inline void micro(const MatView& w, int panel0, const std::uint32_t* x, std::siz
 #pragma GCC unroll 8
             for (int p = 0; p < P; ++p) {
                 const __m512i wv = _mm512_load_si512(reinterpret_cast<const void*>(base + p * pstride + k * 64));
-                _mm_prefetch(reinterpret_cast<const char*>(base + p * pstride + k * 64 + kPrefetchBytes), _MM_HINT_T0);
+                if constexpr (B >= kPrefetchMinBatch) {
+                    _mm_prefetch(reinterpret_cast<const char*>(base + p * pstride + k * 64 + kPrefetchBytes),
+                                 _MM_HINT_T0);
+                }
 #pragma GCC unroll 8
                 for (int b = 0; b < B; ++b) acc[p][b][u] = Op::dot(acc[p][b][u], wv, xv[b]);
             }
