@@ -39,7 +39,7 @@ struct QosProfile {
     std::uint64_t max_sample_bytes = 4u << 20;
 };
 
-/// The project defaults for each topic (see DESIGN.md, "Topics"):
+/// The project defaults for each topic (README.md, "The wire contract"):
 /// observation reliable keep-last 1; action reliable keep-last 1; instruction reliable,
 /// transient-local, keep-last 1; stop_event reliable keep-all; chat reliable keep-all with a 10 s
 /// lifespan; status best-effort keep-last 1 with automatic liveliness, 3 s lease.

@@ -150,7 +150,7 @@ struct PlannerConfig {
     std::string source_file;  ///< the scenario it came from (relative paths were resolved against it)
 };
 
-/// How planners talk to each other (DESIGN.md, "Chat by partitions").
+/// How planners talk to each other (planner_gateway/README.md, "Chat").
 struct ChatConfig {
     enum class Mode : std::uint8_t { Off, Decentralised, Centralised };
     Mode mode = Mode::Off;

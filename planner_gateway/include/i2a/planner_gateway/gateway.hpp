@@ -21,7 +21,7 @@
 
 namespace i2a::planner {
 
-/// Who one agent may hear and address in chat (DESIGN.md, "Chat by partitions").
+/// Who one agent may hear and address in chat (planner_gateway/README.md, "Chat").
 ///
 /// Decentralised: read `<room>/to/<self>` and `<room>/all`; write to every peer and to all.
 /// Centralised: the hub reads `<room>/to/<hub>` and `<room>/all` and writes to every spoke and to
