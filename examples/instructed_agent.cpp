@@ -9,7 +9,7 @@
 // moving 0.05 (clamped to the square). Within 0.1 of the goal: reward 1, done, the goal turns 90 degrees about
 // the origin and the controller's episode state is reset. The world knows nothing of instructions.
 //
-// Every --period ms (the control period) one step runs, as in DESIGN.md "One control step":
+// Every --period ms (the control period) one control step runs; instructions take effect only at a step boundary:
 //  1. instructions for this agent that arrived since the last step are taken (the newest id wins) and encoded
 //     once with the built-in hashing encoder;
 //  2. the observation for step t is published on i2a/observation (the planner's input);
