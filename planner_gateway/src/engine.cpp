@@ -124,6 +124,9 @@ struct PlannerEngine::Impl {
         PlannerContext c;
         c.agent_id = options.agent_id;
         c.step = step();
+        // An instruction that answers a stop event is issued at the stop's step at the earliest, even when the
+        // observation of that step is late (observations and stop events travel on different topics).
+        if (for_emit && reason == EmitReason::Stop && pending_stop_step > c.step) c.step = pending_stop_step;
         c.observation = latest;
         c.p_stop = p_stop;
         c.last_stop = last_stop;
