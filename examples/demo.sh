@@ -18,11 +18,9 @@ done
 
 # Every child is ended by its pid when the demo ends, however it ends.
 children=()
-tmp=$(mktemp -d)
 cleanup() {
   for pid in "${children[@]}"; do kill "$pid" 2>/dev/null || true; done
   wait 2>/dev/null || true
-  rm -rf "$tmp"
 }
 trap cleanup EXIT
 trap 'exit 130' INT TERM
@@ -46,17 +44,14 @@ done
 read -r -a vendor_list <<<"$vendors"
 planner_vendor=${vendor_list[0]}
 agent_vendor=${vendor_list[${#vendor_list[@]} - 1]}
-# i2a planner has no --vendor/--domain: it runs a copy of the scenario with them written in.
-sed -e "s/^  vendor: .*/  vendor: $planner_vendor/" -e "s/^  domain: .*/  domain: $domain/" \
-  "$examples/demo_scenario.yaml" >"$tmp/demo_scenario.yaml"
-cp "$examples/demo_instructions.yaml" "$tmp/"
+scenario="$examples/demo_scenario.yaml"
 echo "== mission loop, agent rover_0, domain $domain: i2a planner (replay) on $planner_vendor" \
   "instructs instructed_agent on $agent_vendor"
 # The planner logs to stderr; its closing one-line metrics JSON is left out here.
-"$i2a" planner "$tmp/demo_scenario.yaml" --agent rover_0 \
+"$i2a" planner "$scenario" --agent rover_0 --vendor "$planner_vendor" --domain "$domain" \
   2> >(grep --line-buffered -v '^\[planner\] metrics {' >&2) &
 planner_pid=$!
 children+=("$planner_pid")
-"$agent" "$tmp/demo_scenario.yaml" --agent rover_0 --vendor "$agent_vendor" --instructions 3 --wait 10 --timeout 30
+"$agent" "$scenario" --agent rover_0 --vendor "$agent_vendor" --domain "$domain" --instructions 3 --wait 10 --timeout 30
 kill -TERM "$planner_pid"
 wait "$planner_pid"

@@ -1,7 +1,7 @@
 # The scenario of the demo's mission loop (examples/demo.sh): one agent, `rover_0`, whose planner is
 # `i2a planner demo_scenario.yaml --agent rover_0` and whose environment + controller is
-# `instructed_agent demo_scenario.yaml --agent rover_0`. demo.sh runs a copy with the vendor and domain it
-# uses written into `transport:`; each process may also override them on its own (the agent with --vendor).
+# `instructed_agent demo_scenario.yaml --agent rover_0`. demo.sh gives each process its vendor and the
+# domain with --vendor and --domain, which override `transport:`.
 transport:
   vendor: fastdds
   domain: 42

@@ -149,9 +149,7 @@ int main(int argc, char** argv) {
     try {
         const Options o = parse_args(argc, argv);
         i2a::mw::MiddlewareConfig mc = i2a::mw::load_middleware_config(o.scenario);
-        if (!o.vendor.empty()) mc.transport.vendor = o.vendor;
-        if (o.domain >= 0) mc.transport.domain_id = static_cast<std::int32_t>(o.domain);
-        i2a::mw::validate(mc.transport, mc.qos, o.vendor.empty() ? o.scenario : "--vendor");
+        i2a::mw::override_transport(mc, o.vendor, static_cast<std::int32_t>(o.domain), o.scenario);
         const ctl::ControllerConfig cc = ctl::load_controller_config(o.scenario);
         if (cc.hparams.obs_dim != 4 || cc.hparams.discrete_actions != 5 || cc.hparams.continuous_actions != 0)
             throw i2a::ConfigError(o.scenario, 0, "controller",

@@ -202,4 +202,19 @@ void validate(const TransportConfig& transport, const QosSet& qos, const std::st
     }
 }
 
+void override_transport(MiddlewareConfig& config, const std::string& vendor, std::int32_t domain_id,
+                        const std::string& source) {
+    if (!vendor.empty()) {
+        (void)qos_check_for(vendor, "--vendor");  // throws, listing the compiled-in vendors
+        config.transport.vendor = vendor;
+    }
+    if (domain_id > max_domain_id) {
+        throw ConfigError(source, 0, "--domain",
+                          "domain id " + std::to_string(domain_id) + " is out of range [0, " +
+                              std::to_string(max_domain_id) + "]");
+    }
+    if (domain_id >= 0) config.transport.domain_id = domain_id;
+    validate(config.transport, config.qos, source.empty() ? "--vendor" : source);
+}
+
 }  // namespace i2a::mw

@@ -107,16 +107,17 @@ std::string metrics_json(const GatewayMetrics& m) {
     return j.dump();
 }
 
-int run_planner_command(const std::string& scenario_path, const std::string& agent_id, const std::atomic<bool>& stop,
-                        std::ostream& log) {
+int run_planner_command(const PlannerCommandOptions& command, const std::atomic<bool>& stop, std::ostream& log) {
+    const std::string& agent_id = command.agent_id;
     auto log_mutex = std::make_shared<std::mutex>();
     auto say = [&log, log_mutex](const std::string& line) {
         std::lock_guard<std::mutex> lock(*log_mutex);
         log << "[planner] " << line << std::endl;
     };
     try {
-        mw::MiddlewareConfig mc = mw::load_middleware_config(scenario_path);
-        const GatewayConfig gc = load_gateway_config(scenario_path, agent_id);
+        mw::MiddlewareConfig mc = mw::load_middleware_config(command.scenario_path);
+        mw::override_transport(mc, command.vendor, command.domain_id, command.scenario_path);
+        const GatewayConfig gc = load_gateway_config(command.scenario_path, agent_id);
         mc.transport.participant_name = "i2a-planner-" + agent_id;
         mw::Participant participant(mc.transport);
         GatewayOptions options;

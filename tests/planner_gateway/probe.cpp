@@ -165,7 +165,7 @@ int main(int argc, char** argv) {
     if (*planner) {
         std::signal(SIGINT, [](int) { stop_requested = true; });
         std::signal(SIGTERM, [](int) { stop_requested = true; });
-        return i2a::planner::run_planner_command(scenario, agent, stop_requested, std::cerr);
+        return i2a::planner::run_planner_command({scenario, agent, "", -1}, stop_requested, std::cerr);
     }
     const auto x = size.find('x');
     return overhead(frames, std::stoi(size.substr(0, x)), std::stoi(size.substr(x + 1)), calls);

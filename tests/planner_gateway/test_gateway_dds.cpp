@@ -251,15 +251,16 @@ TEST(GatewayDds, PlannerCommandRunsAScenarioUntilStopped) {
     const std::string me = unique("chef_0");
     testing::TempDir dir;
     dir.write("replay.yaml", "instructions: [Walk to the onions, Pick up an onion]\n");
-    const std::string scenario =
-        dir.write("scenario.yaml", "transport: {vendor: " + vendor() + ", domain: " + std::to_string(test_domain()) +
-                                       "}\nagents:\n  - id: " + me +
-                                       "\n    controller: {weights: w.safetensors}\n"
-                                       "    planner: {kind: replay, file: replay.yaml}\n");
+    // The file names another domain; the command's overrides (i2a planner --vendor --domain) win.
+    const std::string scenario = dir.write(
+        "scenario.yaml", "transport: {domain: " + std::to_string(test_domain() == 0 ? 1 : 0) + "}\nagents:\n  - id: " +
+                             me + "\n    controller: {weights: w.safetensors}\n"
+                                  "    planner: {kind: replay, file: replay.yaml}\n");
     World world;
     std::atomic<bool> stop{false};
     std::ostringstream log;
-    auto run = std::async(std::launch::async, [&] { return run_planner_command(scenario, me, stop, log); });
+    auto run = std::async(std::launch::async,
+                          [&] { return run_planner_command({scenario, me, vendor(), test_domain()}, stop, log); });
     ASSERT_TRUE(world.instructions.wait_for_matched(1, 20s));
     ASSERT_TRUE(world.observations.wait_for_matched(1, 20s));
     world.observe(me, 0);
@@ -280,8 +281,16 @@ TEST(GatewayDds, PlannerCommandReportsConfigurationErrors) {
     const std::string scenario = dir.write("scenario.yaml", "agents:\n  - id: a\n    planner: {kind: replay}\n");
     std::atomic<bool> stop{true};
     std::ostringstream log;
-    EXPECT_EQ(run_planner_command(scenario, "a", stop, log), 2);
+    EXPECT_EQ(run_planner_command({scenario, "a", "", -1}, stop, log), 2);
     EXPECT_NE(log.str().find("scenario.yaml:3: 'agents[0].planner.file': missing"), std::string::npos) << log.str();
+
+    std::ostringstream bad_vendor;
+    EXPECT_EQ(run_planner_command({scenario, "a", "opendds", -1}, stop, bad_vendor), 2);
+    EXPECT_NE(bad_vendor.str().find("--vendor"), std::string::npos) << bad_vendor.str();
+    EXPECT_NE(bad_vendor.str().find("unknown DDS vendor 'opendds'"), std::string::npos) << bad_vendor.str();
+    std::ostringstream bad_domain;
+    EXPECT_EQ(run_planner_command({scenario, "a", "", 233}, stop, bad_domain), 2);
+    EXPECT_NE(bad_domain.str().find("--domain"), std::string::npos) << bad_domain.str();
 }
 
 }  // namespace

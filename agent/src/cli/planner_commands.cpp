@@ -8,10 +8,6 @@ namespace i2a::cli {
 
 namespace {
 
-struct PlannerFlags {
-    std::string scenario;
-    std::string agent;
-};
 
 struct DoctorFlags {
     planner::DoctorOptions options;
@@ -21,13 +17,16 @@ struct DoctorFlags {
 }  // namespace
 
 void add_planner_commands(CLI::App& app, Action& action) {
-    static PlannerFlags pf;
+    static planner::PlannerCommandOptions pf;
     CLI::App* planner_cmd = app.add_subcommand(
         "planner", "Run one agent's planner gateway over DDS (its own process, possibly on another machine)");
-    planner_cmd->add_option("scenario", pf.scenario, "Scenario YAML")->required()->check(CLI::ExistingFile);
-    planner_cmd->add_option("--agent", pf.agent, "Agent id in the scenario's agents list")->required();
+    planner_cmd->add_option("scenario", pf.scenario_path, "Scenario YAML")->required()->check(CLI::ExistingFile);
+    planner_cmd->add_option("--agent", pf.agent_id, "Agent id in the scenario's agents list")->required();
+    planner_cmd->add_option("--vendor", pf.vendor, "DDS vendor: one of the compiled-in backends (overrides the file)");
+    planner_cmd->add_option("--domain", pf.domain_id, "DDS domain id, 0..232 (overrides the file)")
+        ->check(CLI::Range(0, mw::max_domain_id));
     planner_cmd->callback([&action] {
-        action = [] { return planner::run_planner_command(pf.scenario, pf.agent, stop_requested(), std::cerr); };
+        action = [] { return planner::run_planner_command(pf, stop_requested(), std::cerr); };
     });
 
     CLI::App* doctor = app.add_subcommand("doctor", "Check a piece of the set-up end to end");

@@ -237,12 +237,7 @@ void TransportFlags::add_to(CLI::App& cmd) {
 mw::MiddlewareConfig TransportFlags::resolve() const {
     mw::MiddlewareConfig out;
     if (!config.empty()) out = mw::load_middleware_config(config);
-    if (!vendor.empty()) {
-        (void)mw::qos_check_for(vendor, "--vendor");  // throws, listing the compiled-in vendors
-        out.transport.vendor = vendor;
-        mw::validate(out.transport, out.qos, config.empty() ? "--vendor" : config);
-    }
-    if (domain >= 0) out.transport.domain_id = domain;
+    mw::override_transport(out, vendor, domain, config);
     return out;
 }
 

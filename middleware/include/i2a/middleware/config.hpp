@@ -72,4 +72,11 @@ MiddlewareConfig parse_middleware_config(const std::string& yaml_text, const std
 /// uses a QoS the vendor does not support. `where` prefixes the error (a file name or "--vendor").
 void validate(const TransportConfig& transport, const QosSet& qos, const std::string& where);
 
+/// Command-line overrides of a loaded configuration: a non-empty `vendor` replaces
+/// `transport.vendor` and `domain_id >= 0` replaces `transport.domain_id`; the result is validated
+/// again (the QoS of the file must suit the new vendor). Throws i2a::ConfigError naming `--vendor`
+/// (listing the compiled-in vendors) or `--domain`, and `source` (the file, or empty).
+void override_transport(MiddlewareConfig& config, const std::string& vendor, std::int32_t domain_id,
+                        const std::string& source);
+
 }  // namespace i2a::mw

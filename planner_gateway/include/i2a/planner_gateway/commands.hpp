@@ -10,13 +10,21 @@
 
 namespace i2a::planner {
 
-/// `i2a planner <scenario.yaml> --agent ID`: loads the scenario (middleware and planner parts),
-/// creates the participant and the gateway for `agent_id`, and runs until `stop` becomes true.
-/// Progress and a final metrics summary go to `log`. Never throws. Returns 0 on a clean stop,
-/// 2 for a configuration error (the message names file, line and key), 3 when DDS refused, 1 for
-/// anything else.
-int run_planner_command(const std::string& scenario_path, const std::string& agent_id, const std::atomic<bool>& stop,
-                        std::ostream& log);
+/// What `i2a planner` runs: one agent of a scenario, optionally on another vendor or domain than
+/// the scenario's (the same scenario file can then serve planners on several machines or vendors).
+struct PlannerCommandOptions {
+    std::string scenario_path;
+    std::string agent_id;
+    std::string vendor;  ///< overrides `transport.vendor` when not empty
+    int domain_id = -1;  ///< overrides `transport.domain_id` when >= 0
+};
+
+/// `i2a planner <scenario.yaml> --agent ID [--vendor V] [--domain D]`: loads the scenario
+/// (middleware and planner parts), creates the participant and the gateway for the agent, and runs
+/// until `stop` becomes true. Progress and a final metrics summary go to `log`. Never throws.
+/// Returns 0 on a clean stop, 2 for a configuration error (the message names file, line and key,
+/// or the flag), 3 when DDS refused, 1 for anything else.
+int run_planner_command(const PlannerCommandOptions& options, const std::atomic<bool>& stop, std::ostream& log);
 
 /// What `i2a doctor planner` checks: a scenario agent's openai planner, or an endpoint given
 /// directly. Non-empty fields override the scenario's.
