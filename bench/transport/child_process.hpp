@@ -36,4 +36,15 @@ private:
 /// The path of the running executable (/proc/self/exe resolved).
 std::string self_executable();
 
+/// What a shell command printed (stdout and stderr together) and its exit code (-1 when it did
+/// not exit normally or could not start).
+struct CapturedRun {
+    int code = -1;
+    std::string out;
+};
+
+/// Runs `command` through /bin/sh and reads its output to the end. Reading to EOF also proves that
+/// no child outlives the command: a leftover process would hold the pipe open.
+CapturedRun run_captured(const std::string& command);
+
 }  // namespace i2a::bench

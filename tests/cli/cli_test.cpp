@@ -1,11 +1,8 @@
 // Integration: the `i2a` command line as a user runs it — real processes, real DDS, real files.
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
-#include <sys/wait.h>
 #include <unistd.h>
 
-#include <array>
-#include <cstdio>
 #include <filesystem>
 #include <fstream>
 
@@ -18,22 +15,9 @@ namespace {
 
 using namespace std::chrono_literals;
 
-struct Result {
-    int code = -1;
-    std::string out;  // stdout and stderr together
-};
+using Result = i2a::bench::CapturedRun;
 
-Result i2a(const std::string& args) {
-    Result r;
-    FILE* pipe = ::popen((std::string(I2A_CLI) + " " + args + " 2>&1").c_str(), "r");
-    if (!pipe) return r;
-    std::array<char, 4096> buf{};
-    std::size_t n = 0;
-    while ((n = std::fread(buf.data(), 1, buf.size(), pipe)) > 0) r.out.append(buf.data(), n);
-    const int status = ::pclose(pipe);
-    r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    return r;
-}
+Result i2a(const std::string& args) { return i2a::bench::run_captured(std::string(I2A_CLI) + " " + args); }
 
 int domain_for(const std::string& what) { return 30 + static_cast<int>(std::hash<std::string>{}(what) % 150); }
 

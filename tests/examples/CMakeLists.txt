@@ -2,7 +2,7 @@
 if(NOT TARGET instructed_agent)
   return()  # examples are off (-DI2A_BUILD_EXAMPLES=OFF)
 endif()
-i2a_add_test(examples_test LABEL integration SOURCES examples_test.cpp LIBRARIES i2a::middleware TIMEOUT 180)
+i2a_add_test(examples_test LABEL integration SOURCES examples_test.cpp LIBRARIES i2a::middleware i2a_bench_transport TIMEOUT 180)
 target_compile_definitions(examples_test PRIVATE
   I2A_DEMO_SH="${PROJECT_SOURCE_DIR}/examples/demo.sh"
   I2A_BUILD_DIR="${PROJECT_BINARY_DIR}"

@@ -3,37 +3,21 @@
 // Domains 230 and 231 are this file's alone (the other suites hash theirs into 10..219 and use a few fixed
 // ones below 230), so these tests can run in parallel with everything else.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
-#include <array>
 #include <chrono>
-#include <cstdio>
 #include <regex>
 #include <string>
 
+#include "child_process.hpp"
 #include "i2a/middleware/backend_registry.hpp"
 
 namespace {
 
-struct Result {
-    int code = -1;
-    std::string out;  // stdout and stderr together
-};
+using Result = i2a::bench::CapturedRun;
 
-// Runs `command` through the shell and reads its output to the end. Reading to EOF also proves that no
-// child outlives the command: a leftover process would hold the pipe open and the read would not end.
-Result run(const std::string& command) {
-    Result r;
-    FILE* pipe = ::popen((command + " 2>&1").c_str(), "r");
-    if (!pipe) return r;
-    std::array<char, 4096> buf{};
-    std::size_t n = 0;
-    while ((n = std::fread(buf.data(), 1, buf.size(), pipe)) > 0) r.out.append(buf.data(), n);
-    const int status = ::pclose(pipe);
-    r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    return r;
-}
+// Reading the output to EOF also proves that no child outlives the command (see run_captured).
+Result run(const std::string& command) { return i2a::bench::run_captured(command); }
 
 std::size_t count(const std::string& text, const std::regex& re) {
     return static_cast<std::size_t>(
