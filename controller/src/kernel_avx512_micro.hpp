@@ -57,12 +57,15 @@ inline void micro(const MatView& w, int panel0, const std::uint32_t* x, std::siz
             __m512i xv[B];
 #pragma GCC unroll 8
             for (int b = 0; b < B; ++b) xv[b] = _mm512_set1_epi32(static_cast<int>(x[b * xs + k]));
+            // kPrefetchBytes ahead in each panel's stream; near a panel's end, that far into the same panel of
+            // the next register block (the panels of this block are read side by side, then the next P).
+            const std::size_t ahead = static_cast<std::size_t>(k) * 64 + kPrefetchBytes;
+            const std::uint8_t* pf = base + ahead + (ahead >= pstride ? (P - 1) * pstride : 0);
 #pragma GCC unroll 8
             for (int p = 0; p < P; ++p) {
                 const __m512i wv = _mm512_load_si512(reinterpret_cast<const void*>(base + p * pstride + k * 64));
                 if constexpr (B >= kPrefetchMinBatch) {
-                    _mm_prefetch(reinterpret_cast<const char*>(base + p * pstride + k * 64 + kPrefetchBytes),
-                                 _MM_HINT_T0);
+                    _mm_prefetch(reinterpret_cast<const char*>(pf + p * pstride), _MM_HINT_T0);
                 }
 #pragma GCC unroll 8
                 for (int b = 0; b < B; ++b) acc[p][b][u] = Op::dot(acc[p][b][u], wv, xv[b]);
