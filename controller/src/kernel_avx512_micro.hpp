@@ -77,6 +77,10 @@ inline void micro(const MatView& w, int panel0, const std::uint32_t* x, std::siz
             for (int u = 0; u < U; ++u) step(k + u, u);
         }
         for (; k < k1; ++k) step(k, 0);
+        // The totals are read only after the block's products: without this, GCC loads them before the hot loop
+        // and spills them around it (measured: the batched int8 kernel ~5% faster in L2, fp32 single item too;
+        // int8 single item ~5% slower with it).
+        if constexpr (B > 1 || !Op::kExact) __asm__ volatile("" : : "r"(&total[0][0][0]) : "memory");
 #pragma GCC unroll 8
         for (int p = 0; p < P; ++p)
 #pragma GCC unroll 8
