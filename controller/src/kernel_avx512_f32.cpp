@@ -102,7 +102,22 @@ void norm_silu_avx512(float* y, std::size_t ys, int rows, int n, const float* sc
         for (int r = 0; r < count; ++r) {
             float* row = y + (r0 + r) * ys;
             const __m512 k = _mm512_set1_ps(inv_row[r]);
-            for (int i = 0; i < n; i += 16) {
+            // Four vectors at a time, each step for all four (independent exponential chains side by side).
+            constexpr int kWays = 4;
+            int i = 0;
+            for (; i + 16 * kWays <= n; i += 16 * kWays) {
+                __m512 v[kWays], g[kWays];
+#pragma GCC unroll 4
+                for (int u = 0; u < kWays; ++u) {
+                    v[u] = _mm512_mul_ps(_mm512_mul_ps(_mm512_loadu_ps(row + i + 16 * u), k),
+                                         _mm512_loadu_ps(scale + i + 16 * u));
+                }
+#pragma GCC unroll 4
+                for (int u = 0; u < kWays; ++u) g[u] = sigmoid_ps(v[u]);
+#pragma GCC unroll 4
+                for (int u = 0; u < kWays; ++u) _mm512_storeu_ps(row + i + 16 * u, _mm512_mul_ps(v[u], g[u]));
+            }
+            for (; i < n; i += 16) {
                 const __mmask16 m = tail_mask(n - i);
                 const __m512 v = _mm512_mul_ps(_mm512_mul_ps(_mm512_maskz_loadu_ps(m, row + i), k),
                                                _mm512_maskz_loadu_ps(m, scale + i));
@@ -114,7 +129,31 @@ void norm_silu_avx512(float* y, std::size_t ys, int rows, int n, const float* sc
 
 void gru_avx512(const float* gates, const float* h, float* out, int n) {
     const __m512 one = _mm512_set1_ps(1.0f), two = _mm512_set1_ps(2.0f);
-    for (int i = 0; i < n; i += 16) {
+    // Four vectors at a time, each stage for all four before the next: one vector's gates are a chain of three
+    // dependent exponentials and reciprocals, and interleaving independent chains in the instruction stream
+    // keeps the pipes busy (measured 52 -> 35 cycles per vector). The same operations per value.
+    constexpr int kWays = 4;
+    int i = 0;
+    for (; i + 16 * kWays <= n; i += 16 * kWays) {
+        __m512 reset[kWays], update[kWays], cand[kWays];
+#pragma GCC unroll 4
+        for (int v = 0; v < kWays; ++v) reset[v] = sigmoid_ps(_mm512_loadu_ps(gates + i + 16 * v));
+#pragma GCC unroll 4
+        for (int v = 0; v < kWays; ++v) {
+            update[v] = sigmoid_ps(_mm512_sub_ps(_mm512_loadu_ps(gates + 2 * n + i + 16 * v), one));
+        }
+#pragma GCC unroll 4
+        for (int v = 0; v < kWays; ++v) {
+            const __m512 pre = _mm512_mul_ps(reset[v], _mm512_loadu_ps(gates + n + i + 16 * v));
+            cand[v] = _mm512_fmsub_ps(two, sigmoid_ps(_mm512_mul_ps(two, pre)), one);  // tanh
+        }
+#pragma GCC unroll 4
+        for (int v = 0; v < kWays; ++v) {
+            const __m512 hv = _mm512_loadu_ps(h + i + 16 * v);
+            _mm512_storeu_ps(out + i + 16 * v, _mm512_fmadd_ps(update[v], _mm512_sub_ps(cand[v], hv), hv));
+        }
+    }
+    for (; i < n; i += 16) {
         const __mmask16 m = tail_mask(n - i);
         const __m512 reset = sigmoid_ps(_mm512_maskz_loadu_ps(m, gates + i));
         const __m512 pre = _mm512_mul_ps(reset, _mm512_maskz_loadu_ps(m, gates + n + i));
