@@ -210,7 +210,7 @@ Timing time_steps(ctl::Controller& c, const std::vector<ctl::Observation>& obs, 
 
 nlohmann::json run_controller_bench(const ControllerBenchOptions& options, std::ostream* progress) {
     const std::vector<std::string> presets =
-        options.presets.empty() ? std::vector<std::string>{"size1m", "size12m", "size25m", "size50m"} : options.presets;
+        options.presets.empty() ? std::vector<std::string>{"tiny", "size1m", "size12m", "size25m", "size50m"} : options.presets;
     const std::vector<std::string> precisions =
         options.precisions.empty() ? std::vector<std::string>{"fp32", "bf16", "int8"} : options.precisions;
     const std::vector<int> batches = options.batches.empty() ? std::vector<int>{1, 8} : options.batches;

@@ -14,7 +14,7 @@
 
 namespace i2a::bench {
 
-/// What to run. Empty vectors mean "all": size1m, size12m, size25m and size50m (tiny on request), fp32/bf16/int8,
+/// What to run. Empty vectors mean "all": tiny, size1m, size12m, size25m and size50m, fp32/bf16/int8,
 /// batches 1 and 8.
 struct ControllerBenchOptions {
     std::vector<std::string> presets;
