@@ -559,7 +559,7 @@ StepStatus Controller::step_batch(const Observation* observations, const Setpoin
         w.fresh[b] = w.valid[b] && sp.active && (!t.have || t.id != sp.instruction_id);
         w.in_force[b] = w.valid[b] && sp.active && (w.fresh[b] || !t.completed);
         if (!w.valid[b]) continue;
-        // Instruction work happens when an instruction arrives, not per step (DESIGN.md): the instruction layers
+        // Instruction work happens when an instruction arrives, not per step: the instruction layers
         // run only when the agent's conditioning embedding changes; the null embedding's terms are the model's.
         if (w.in_force[b] && !same_embedding) {
             std::memcpy(key, sp.embedding.data(), E * sizeof(float));
