@@ -221,6 +221,42 @@ TEST_F(CycloneBackend, TakeReusesTheCallersBuffers) {
     }
 }
 
+// Observations are deserialised straight into the caller's image vector (grown to the sample's serialised
+// size first, then trimmed): images of every size, and none, arrive intact in one reused sample.
+TEST_F(CycloneBackend, TakeDeserialisesImagesInPlaceWhateverTheirSize) {
+    mw::Participant pub(test_transport(cyclone));
+    mw::Participant sub(test_transport(cyclone));
+    const std::string topic = test_topic("observation");
+    auto reader = sub.create_reader<msg::Observation>(keep_all(), topic);
+    auto writer = pub.create_writer<msg::Observation>(keep_all(), topic);
+    ASSERT_TRUE(reader.wait_for_matched(1, 10s));
+    msg::Observation got;
+    const std::size_t sizes[] = {224 * 224 * 3, 3, 0, 64 * 64 * 3, 224 * 224 * 3 + 1, 0, 1};
+    const std::uint8_t* image = nullptr;
+    std::size_t largest = 0;
+    std::uint64_t step = 0;
+    for (const std::size_t size : sizes) {
+        msg::Observation frame = full_observation(++step);
+        frame.image_data.resize(size);
+        for (std::size_t i = 0; i < size; ++i) frame.image_data[i] = static_cast<std::uint8_t>(i * 31 + step);
+        const msg::Observation sent = frame;  // write lends (and may move from) the sample
+        ASSERT_TRUE(writer.write(frame));
+        ASSERT_TRUE(eventually([&] { return reader.take_one(got); }));
+        expect_same(got, sent);
+        ASSERT_EQ(got.image_data.size(), size);
+        // Only a larger sample than any before may move the buffer.
+        if (step == 1 || size > largest) {
+            image = got.image_data.data();
+            largest = size;
+        } else {
+            EXPECT_EQ(got.image_data.data(), image) << "image of " << size << " B";
+        }
+    }
+    // A sample lost to nothing: the reader is empty afterwards and the last sample stays as taken.
+    EXPECT_FALSE(reader.take_one(got));
+    EXPECT_EQ(got.image_data.size(), 1u);
+}
+
 TEST_F(CycloneBackend, ReadAndWaitSeeEveryCachedSample) {
     mw::Participant pub(test_transport(cyclone));
     mw::Participant sub(test_transport(cyclone));

@@ -1,6 +1,9 @@
 #include "convert.hpp"
 
+#include <algorithm>
+#include <cstdint>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "i2a_cyclonedds_idl/action.h"
@@ -44,6 +47,33 @@ void copy(const Seq& seq, std::vector<T>& v) {
     v.assign(seq._buffer, seq._buffer + seq._length);
 }
 
+// A sequence Cyclone deserialises into the caller's vector. Cyclone 0.10 neither reallocates nor frees a
+// buffer with `_release = false` and writes up to `_maximum` elements into it, so the vector is first made
+// long enough for any sequence of the sample (`bound` bytes); steady state grows it by a few bytes only.
+template <class Seq, class T>
+void lend_for_take(std::vector<T>& v, Seq& seq, std::size_t bound) {
+    const std::size_t n = bound / sizeof(T) + 1;
+    if (v.size() < n) v.resize(n);
+    seq._buffer = v.data();
+    seq._maximum = static_cast<std::uint32_t>(std::min<std::size_t>(v.size(), UINT32_MAX));
+    seq._length = 0;
+    seq._release = false;
+}
+
+template <class Seq, class T>
+void settle_take(Seq& seq, std::vector<T>& v) noexcept {
+    if (seq._buffer == v.data()) {
+        v.resize(seq._length);  // shrinking: no allocation
+    } else {
+        // Not expected (the lent buffer was large enough); the vector keeps what it had.
+        v.clear();
+        if (seq._release) dds_free(seq._buffer);
+    }
+    seq._buffer = nullptr;
+    seq._length = seq._maximum = 0;
+    seq._release = false;
+}
+
 // ---- observation ----
 void lend_to(const msg::Observation& n, i2a_Observation& w) noexcept {
     w.agent_id = lend(n.agent_id);
@@ -59,7 +89,7 @@ void lend_to(const msg::Observation& n, i2a_Observation& w) noexcept {
     w.text_state = lend(n.text_state);
 }
 
-void copy_to(const i2a_Observation& w, msg::Observation& n) {
+void copy_all_but_image(const i2a_Observation& w, msg::Observation& n) {
     copy(w.agent_id, n.agent_id);
     n.step = w.step;
     n.stamp_ns = w.stamp_ns;
@@ -67,10 +97,23 @@ void copy_to(const i2a_Observation& w, msg::Observation& n) {
     n.image_encoding = static_cast<msg::ImageEncoding>(w.image_encoding);
     n.image_width = w.image_width;
     n.image_height = w.image_height;
-    copy(w.image_data, n.image_data);
     n.reward = w.reward;
     n.done = w.done;
     copy(w.text_state, n.text_state);
+}
+
+void copy_to(const i2a_Observation& w, msg::Observation& n) {
+    copy_all_but_image(w, n);
+    copy(w.image_data, n.image_data);
+}
+
+void lend_in_to(msg::Observation& n, i2a_Observation& w, std::size_t bound) {
+    lend_for_take(n.image_data, w.image_data, bound);
+}
+
+void settle_in_to(i2a_Observation& w, msg::Observation& n) {
+    settle_take(w.image_data, n.image_data);
+    copy_all_but_image(w, n);
 }
 
 // ---- action ----
@@ -186,6 +229,28 @@ void copy_to(const i2a_AgentStatus& w, msg::AgentStatus& n) {
     }
 }
 
+// Only observations take in place: their image is the one large payload.
+template <class N>
+constexpr bool takes_in_place = std::is_same_v<N, msg::Observation>;
+
+template <class N, class W>
+constexpr auto lend_in_for() noexcept -> void (*)(void*, void*, std::size_t) {
+    if constexpr (takes_in_place<N>) {
+        return [](void* n, void* w, std::size_t bound) { lend_in_to(*static_cast<N*>(n), *static_cast<W*>(w), bound); };
+    } else {
+        return nullptr;
+    }
+}
+
+template <class N, class W>
+constexpr auto settle_in_for() noexcept -> void (*)(void*, void*) {
+    if constexpr (takes_in_place<N>) {
+        return [](void* w, void* n) { settle_in_to(*static_cast<W*>(w), *static_cast<N*>(n)); };
+    } else {
+        return nullptr;
+    }
+}
+
 template <class N, class W>
 TypeSupport make(const dds_topic_descriptor_t& descriptor) noexcept {
     return TypeSupport{
@@ -202,6 +267,8 @@ TypeSupport make(const dds_topic_descriptor_t& descriptor) noexcept {
             out.emplace_back();
             copy_to(*static_cast<const W*>(w), out.back());
         },
+        lend_in_for<N, W>(),
+        settle_in_for<N, W>(),
     };
 }
 

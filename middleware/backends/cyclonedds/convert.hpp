@@ -28,6 +28,15 @@ struct TypeSupport {
 
     /// Appends a copy of `wire` to `neutral_vector`, a std::vector of the neutral type.
     void (*append)(const void* wire, void* neutral_vector);
+
+    /// Taking straight into the neutral sample, for kinds with a large sequence (the observation's
+    /// image; nullptr for the others, which use copy_out). `lend_in` points that sequence of `wire`
+    /// at the neutral sample's own vector, grown to hold `bound` bytes (the serialised size, which
+    /// no sequence can exceed), so that Cyclone deserialises into it; `settle_in` then trims the
+    /// vector to the received length, copies the other fields like copy_out and detaches the lent
+    /// buffer from `wire`. `settle_in` must follow every `lend_in`. `lend_in` may throw bad_alloc.
+    void (*lend_in)(void* neutral, void* wire, std::size_t bound);
+    void (*settle_in)(void* wire, void* neutral);
 };
 
 /// The type support of `kind`.

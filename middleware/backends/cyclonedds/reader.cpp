@@ -84,14 +84,37 @@ public:
     bool take_one(void* out, SampleInfo* info) noexcept override {
         std::lock_guard<std::mutex> lock(sample_mutex_);
         for (;;) {
-            void* buffers[1] = {sample_.get()};
             dds_sample_info_t si;
-            if (dds_take(handle(reader_), buffers, &si, 1, 1) <= 0) return false;
-            if (!si.valid_data) continue;  // a dispose or unregister notice: consumed, skipped
-            try {
-                type_.copy_out(sample_.get(), out);
-            } catch (...) {
-                return false;  // out of memory: the sample is lost, the reader goes on
+            if (type_.lend_in != nullptr) {
+                // Deserialise the large sequence straight into the caller's buffer (no copy after the take).
+                ddsi_serdata* data = nullptr;
+                if (dds_takecdr(handle(reader_), &data, 1, &si, DDS_ANY_STATE) <= 0) return false;
+                bool ok = false;
+                if (si.valid_data) {
+                    try {
+                        type_.lend_in(out, sample_.get(), ddsi_serdata_size(data));
+                        ok = ddsi_serdata_to_sample(data, sample_.get(), nullptr, nullptr);
+                        type_.settle_in(sample_.get(), out);
+                    } catch (...) {
+                        ok = false;
+                        try {
+                            type_.settle_in(sample_.get(), out);  // detaches whatever lend_in lent first
+                        } catch (...) {
+                        }
+                    }
+                }
+                ddsi_serdata_unref(data);
+                if (!si.valid_data) continue;  // a dispose or unregister notice: consumed, skipped
+                if (!ok) return false;         // out of memory or undecodable: the sample is lost, the reader goes on
+            } else {
+                void* buffers[1] = {sample_.get()};
+                if (dds_take(handle(reader_), buffers, &si, 1, 1) <= 0) return false;
+                if (!si.valid_data) continue;  // a dispose or unregister notice: consumed, skipped
+                try {
+                    type_.copy_out(sample_.get(), out);
+                } catch (...) {
+                    return false;  // out of memory: the sample is lost, the reader goes on
+                }
             }
             if (info != nullptr) {
                 info->source_timestamp_ns = si.source_timestamp;
