@@ -239,7 +239,7 @@ TEST_F(CycloneBackend, TakeDeserialisesImagesInPlaceWhateverTheirSize) {
         msg::Observation frame = full_observation(++step);
         frame.image_data.resize(size);
         for (std::size_t i = 0; i < size; ++i) frame.image_data[i] = static_cast<std::uint8_t>(i * 31 + step);
-        const msg::Observation sent = frame;  // write lends (and may move from) the sample
+        const msg::Observation sent = frame;  // what was sent, kept apart from the lent sample
         ASSERT_TRUE(writer.write(frame));
         ASSERT_TRUE(eventually([&] { return reader.take_one(got); }));
         expect_same(got, sent);
