@@ -193,12 +193,19 @@ TEST_F(CycloneBackend, DisposeNoticesAreConsumedAndSkipped) {
     expect_same(*got, full_instruction(2));
 }
 
+// A Cyclone publisher and subscriber on a topic of observations of their own.
+struct ObservationLink {
+    mw::Participant pub{test_transport(cyclone)};
+    mw::Participant sub{test_transport(cyclone)};
+    std::string topic = test_topic("observation");
+    mw::Reader<msg::Observation> reader = sub.create_reader<msg::Observation>(keep_all(), topic);
+    mw::Writer<msg::Observation> writer = pub.create_writer<msg::Observation>(keep_all(), topic);
+};
+
 TEST_F(CycloneBackend, TakeReusesTheCallersBuffers) {
-    mw::Participant pub(test_transport(cyclone));
-    mw::Participant sub(test_transport(cyclone));
-    const std::string topic = test_topic("observation");
-    auto reader = sub.create_reader<msg::Observation>(keep_all(), topic);
-    auto writer = pub.create_writer<msg::Observation>(keep_all(), topic);
+    ObservationLink link;
+    auto& reader = link.reader;
+    auto& writer = link.writer;
     ASSERT_TRUE(reader.wait_for_matched(1, 10s));
     msg::Observation frame = full_observation(1);
     frame.image_data.assign(224 * 224 * 3, 7);
@@ -224,11 +231,9 @@ TEST_F(CycloneBackend, TakeReusesTheCallersBuffers) {
 // Observations are deserialised straight into the caller's image vector (grown to the sample's serialised
 // size first, then trimmed): images of every size, and none, arrive intact in one reused sample.
 TEST_F(CycloneBackend, TakeDeserialisesImagesInPlaceWhateverTheirSize) {
-    mw::Participant pub(test_transport(cyclone));
-    mw::Participant sub(test_transport(cyclone));
-    const std::string topic = test_topic("observation");
-    auto reader = sub.create_reader<msg::Observation>(keep_all(), topic);
-    auto writer = pub.create_writer<msg::Observation>(keep_all(), topic);
+    ObservationLink link;
+    auto& reader = link.reader;
+    auto& writer = link.writer;
     ASSERT_TRUE(reader.wait_for_matched(1, 10s));
     msg::Observation got;
     const std::size_t sizes[] = {224 * 224 * 3, 3, 0, 64 * 64 * 3, 224 * 224 * 3 + 1, 0, 1};
