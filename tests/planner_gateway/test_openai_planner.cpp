@@ -38,6 +38,23 @@ PlannerConfig config_for(const ChatServer& server) {
     return c;
 }
 
+// A planner whose key comes from `key_env`, without retries (each reply is one request).
+PlannerConfig keyed_config_for(const ChatServer& server, const std::string& key_env) {
+    PlannerConfig c = config_for(server);
+    c.openai.api_key_env = key_env;
+    c.openai.retry.max_retries = 0;
+    return c;
+}
+
+// A reply that echoes the request's Authorization header back into its body.
+Reply echoing_key(int status, const std::string& body) {
+    Reply r;
+    r.status = status;
+    r.body = body;
+    r.echo_authorization = true;
+    return r;
+}
+
 Reply content(const std::string& text) {
     Reply r;
     r.content = text;
@@ -429,21 +446,10 @@ TEST(OpenAiPlanner, TheApiKeyNeverAppearsInErrorsRepliesOrMetrics) {
     const std::string secret = "sk-live-7f3a9c1e5b2d4f6a8c0e";
     testing::ScopedEnv key("I2A_PG_TEST_KEY_SECRET", secret);
     ChatServer server;
-    PlannerConfig cfg = config_for(server);
-    cfg.openai.api_key_env = "I2A_PG_TEST_KEY_SECRET";
-    cfg.openai.retry.max_retries = 0;
+    PlannerConfig cfg = keyed_config_for(server, "I2A_PG_TEST_KEY_SECRET");
     cfg.openai.timeout = 300ms;
     OpenAiPlanner planner(cfg);
-    std::vector<Reply> replies;
-    Reply echo;
-    echo.status = 500;
-    echo.body = "upstream failed";
-    echo.echo_authorization = true;
-    replies.push_back(echo);
-    Reply echo_ok;
-    echo_ok.body = "not json";
-    echo_ok.echo_authorization = true;
-    replies.push_back(echo_ok);
+    std::vector<Reply> replies = {echoing_key(500, "upstream failed"), echoing_key(200, "not json")};
     for (const FailureCase& fc : failure_cases()) replies.push_back(fc.reply);
     for (std::size_t i = 0; i < replies.size(); ++i) {
         server.push(replies[i]);
@@ -461,14 +467,8 @@ TEST(OpenAiPlanner, InAPlannerLoopFailuresAreLoggedWithoutTheKeyAndTheAgentGoesO
     const std::string secret = "sk-live-loop-0a1b2c3d4e5f";
     testing::ScopedEnv key("I2A_PG_TEST_KEY_LOOP", secret);
     ChatServer server;
-    PlannerConfig cfg = config_for(server);
-    cfg.openai.api_key_env = "I2A_PG_TEST_KEY_LOOP";
-    cfg.openai.retry.max_retries = 0;
-    Reply echo;
-    echo.status = 502;
-    echo.body = "bad gateway";
-    echo.echo_authorization = true;
-    server.push(echo);  // the first advance fails, its key echoed back
+    const PlannerConfig cfg = keyed_config_for(server, "I2A_PG_TEST_KEY_LOOP");
+    server.push(echoing_key(502, "bad gateway"));  // the first advance fails, its key echoed back
     server.push(content(R"({"emit": false, "instruction": "Walk to the onions", "plan": "onions first"})"));
     std::mutex mutex;
     std::vector<std::string> lines;
