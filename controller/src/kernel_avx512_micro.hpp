@@ -10,6 +10,9 @@
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 #include <immintrin.h>
 
+#include <array>
+#include <utility>
+
 #include "kernel_api.hpp"
 
 namespace i2a::controller::detail {
@@ -125,35 +128,20 @@ inline void panels_loop(const MatView& w, int p_begin, int p_end, const std::uin
     for (; p < p_end; ++p) micro<Op, 1, B>(w, p, x, xs, xscale, y, ys, add, as);
 }
 
+// panels_loop<Op, B> for B = 1..8, indexed by B - 1: the batch picks its register blocking once per chunk.
+template <class Op, int... I>
+constexpr auto panels_loops(std::integer_sequence<int, I...>) noexcept {
+    using Fn = void (*)(const MatView&, int, int, const std::uint32_t*, std::size_t, const float*, float*, std::size_t,
+                        const float*, std::size_t);
+    return std::array<Fn, sizeof...(I)>{&panels_loop<Op, I + 1>...};
+}
+
 template <class Op>
 inline void chunk(const MatView& w, int p_begin, int p_end, const std::uint32_t* x, std::size_t xs, const float* xscale,
                   int batch, float* y, std::size_t ys, const float* add, std::size_t as) {
-    switch (batch) {
-        case 1:
-            panels_loop<Op, 1>(w, p_begin, p_end, x, xs, xscale, y, ys, add, as);
-            break;
-        case 2:
-            panels_loop<Op, 2>(w, p_begin, p_end, x, xs, xscale, y, ys, add, as);
-            break;
-        case 3:
-            panels_loop<Op, 3>(w, p_begin, p_end, x, xs, xscale, y, ys, add, as);
-            break;
-        case 4:
-            panels_loop<Op, 4>(w, p_begin, p_end, x, xs, xscale, y, ys, add, as);
-            break;
-        case 5:
-            panels_loop<Op, 5>(w, p_begin, p_end, x, xs, xscale, y, ys, add, as);
-            break;
-        case 6:
-            panels_loop<Op, 6>(w, p_begin, p_end, x, xs, xscale, y, ys, add, as);
-            break;
-        case 7:
-            panels_loop<Op, 7>(w, p_begin, p_end, x, xs, xscale, y, ys, add, as);
-            break;
-        default:
-            panels_loop<Op, 8>(w, p_begin, p_end, x, xs, xscale, y, ys, add, as);
-            break;
-    }
+    static constexpr auto loops = panels_loops<Op>(std::make_integer_sequence<int, 8>{});
+    const int b = batch < 1 ? 1 : (batch > 8 ? 8 : batch);
+    loops[static_cast<std::size_t>(b - 1)](w, p_begin, p_end, x, xs, xscale, y, ys, add, as);
 }
 
 // Up to 8 items: one pass over the weights. More: for each pair of panels (32 rows, small enough to stay in
