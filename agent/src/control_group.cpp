@@ -133,19 +133,25 @@ bool ControlGroup::gather(std::vector<std::size_t>& stepping) {
     return true;
 }
 
-void ControlGroup::start_waiting(Member& m) {
+void ControlGroup::start_waiting(Member& m, std::uint64_t step) {
     Member::Control& c = m.control;
-    if (c.waiting) return;
-    c.waiting = true;
-    c.wait_start = Clock::now();
-    m.waiting.store(true, std::memory_order_release);
-    // At once rather than at the next heartbeat: a lock-step environment holds this step for it.
-    c.waiting_status.step = c.step;
+    if (c.waiting && c.waiting_status.step == step) return;
+    const bool began = !c.waiting;
+    if (began) {
+        c.waiting = true;
+        c.wait_start = Clock::now();
+        m.waiting.store(true, std::memory_order_release);
+    }
+    // At once rather than at the next heartbeat: a lock-step environment holds the step named
+    // here for it (the one whose action is withheld), so a wait that began at a stop event is
+    // announced again when the next observation comes.
+    c.waiting_status.step = step;
     c.waiting_status.stamp_ns = wall_ns();
     if (!m.status->write(c.waiting_status)) {
         std::lock_guard<std::mutex> lock(m.metrics_mutex);
         ++m.counters.write_failures;
     }
+    if (!began) return;
     ControlEvent e;
     e.kind = ControlEvent::Kind::Waiting;
     e.episode = c.episode;
@@ -234,7 +240,7 @@ bool ControlGroup::prepare(std::size_t i) {
     if (m.config.planning == PlanningMode::Offline && !c.in_force) {
         if (c.fresh && !c.hold_counted) {
             c.hold_counted = true;
-            start_waiting(m);
+            start_waiting(m, c.step);
             {
                 std::lock_guard<std::mutex> lock(m.metrics_mutex);
                 ++m.counters.blocking_steps;
@@ -387,7 +393,7 @@ void ControlGroup::publish_stop(Member& m, std::size_t i, float p_stop, msg::Sto
     e.p_stop = p_stop;
     e.cause = cause;
     m.events.push(e);
-    if (m.config.planning == PlanningMode::Offline) start_waiting(m);
+    if (m.config.planning == PlanningMode::Offline) start_waiting(m, c.step + 1);
 }
 
 void ControlGroup::run() {

@@ -44,7 +44,7 @@ private:
     void finish(Member& m, std::size_t i, std::int32_t discrete, const float* continuous,
                 std::uint32_t continuous_size, float p_stop, bool scripted_stop, bool gate);
     void publish_stop(Member& m, std::size_t i, float p_stop, msg::StopCause cause);
-    void start_waiting(Member& m);
+    void start_waiting(Member& m, std::uint64_t step);
 
     std::vector<Member*> members_;
     bool learned_ = false;

@@ -191,6 +191,10 @@ void Crew::take_instruction(Member& m) {
         d.received = ref;
         d.local_ids = local;
         m.mailbox.publish(slot);
+        {
+            std::lock_guard<std::mutex> lock(m.metrics_mutex);
+            ++m.counters.instructions_received;
+        }
         if (m.group != nullptr) m.group->wake();
     }
 }

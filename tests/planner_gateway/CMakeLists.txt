@@ -44,7 +44,7 @@ set_tests_properties(planner_core_links_without_dds PROPERTIES LABELS unit)
 
 # The gateway over real DDS, once per compiled-in vendor (I2A_TEST_VENDOR selects it).
 add_executable(test_planner_gateway_dds test_gateway_dds.cpp)
-target_link_libraries(test_planner_gateway_dds PRIVATE GTest::gtest GTest::gtest_main i2a::planner_gateway
+target_link_libraries(test_planner_gateway_dds PRIVATE GTest::gtest GTest::gtest_main i2a_test_common i2a::planner_gateway
   i2a_bench_transport)
 target_compile_definitions(test_planner_gateway_dds PRIVATE I2A_CLI="$<TARGET_FILE:i2a>")
 add_dependencies(test_planner_gateway_dds i2a)

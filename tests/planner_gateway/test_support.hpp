@@ -13,37 +13,15 @@
 #include <random>
 #include <string>
 
+#include "i2a_test/temp_dir.hpp"
+
 #include "i2a/msg/messages.hpp"
 #include "i2a/planner_gateway/config.hpp"
 #include "i2a/planner_gateway/planner.hpp"
 
 namespace i2a::planner::testing {
 
-/// A fresh folder under the system temp dir, removed at destruction.
-class TempDir {
-public:
-    TempDir() {
-        static std::atomic<int> counter{0};
-        path_ = std::filesystem::temp_directory_path() /
-                ("i2a_pg_" + std::to_string(::getpid()) + "_" + std::to_string(counter++) + "_" +
-                 std::to_string(std::random_device{}()));
-        std::filesystem::create_directories(path_);
-    }
-    ~TempDir() {
-        std::error_code ec;
-        std::filesystem::remove_all(path_, ec);
-    }
-    const std::filesystem::path& path() const { return path_; }
-    std::string write(const std::string& name, const std::string& text) const {
-        const auto p = path_ / name;
-        std::filesystem::create_directories(p.parent_path());
-        std::ofstream(p, std::ios::binary) << text;
-        return p.string();
-    }
-
-private:
-    std::filesystem::path path_;
-};
+using TempDir = ::i2a::test_support::TempDir;
 
 /// An observation of `agent` at `step` with a small RGB image (a colour that depends on the step).
 inline std::shared_ptr<const msg::Observation> observation(const std::string& agent, std::uint64_t step,

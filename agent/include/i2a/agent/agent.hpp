@@ -93,6 +93,7 @@ struct AgentMetrics {
     std::uint64_t steps = 0;             ///< control steps taken (actions written)
     double steps_per_s = 0.0;            ///< (steps - 1) / (t_last - t_first)
     std::uint64_t episodes = 0;          ///< episodes seen
+    std::uint64_t instructions_received = 0;  ///< instructions taken from the topic and posted to the mailbox
     std::uint64_t instructions = 0;      ///< instructions consumed at a step boundary
     std::uint64_t instructions_dropped = 0;  ///< not newer than the one in force, or unencodable
     std::uint64_t stop_events = 0;

@@ -1,0 +1,14 @@
+# The agent runtime: the mailbox and scenarios (unit), and agents, environments and planners over
+# real DDS, once per vendor (integration).
+i2a_add_test(agent_unit_tests LABEL unit SOURCES scenario_test.cpp LIBRARIES i2a::agent)
+
+add_executable(agent_runtime_tests runtime_test.cpp)
+target_link_libraries(agent_runtime_tests PRIVATE GTest::gtest GTest::gtest_main i2a_test_common i2a::agent)
+i2a_target_warnings(agent_runtime_tests)
+get_property(agent_backends GLOBAL PROPERTY I2A_BACKENDS)
+foreach(vendor ${agent_backends})
+  gtest_discover_tests(agent_runtime_tests
+    TEST_PREFIX "${vendor}."
+    PROPERTIES LABELS integration ENVIRONMENT "I2A_TEST_VENDOR=${vendor}" TIMEOUT 180
+    DISCOVERY_TIMEOUT 60)
+endforeach()
