@@ -3,6 +3,7 @@ add_library(i2a_middleware
   src/backend_registry.cpp
   src/config_yaml.cpp
   src/endpoint_state.cpp
+  src/host_interfaces.cpp
   src/messages.cpp
   src/participant.cpp
   src/qos.cpp
@@ -18,6 +19,8 @@ set_target_properties(i2a_middleware PROPERTIES EXPORT_NAME middleware)
 install(TARGETS i2a_middleware EXPORT i2aTargets)
 install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 
+set(I2A_MIDDLEWARE_SRC ${CMAKE_CURRENT_SOURCE_DIR}/src)
+
 # Adds a DDS backend: its sources are compiled as an object library (with the vendor's include
 # paths) and linked into i2a_middleware, and I2A_BACKEND_<NAME> tells backend_registry.cpp to
 # register it. TYPES names the backend's generated-types library: it is not exported, so its
@@ -27,7 +30,8 @@ function(i2a_add_backend name)
   cmake_parse_arguments(ARG "" "TYPES" "SOURCES;LIBRARIES" ${ARGN})
   string(TOUPPER ${name} upper)
   add_library(i2a_backend_${name} OBJECT ${ARG_SOURCES})
-  target_include_directories(i2a_backend_${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  # The backend's own folder, and middleware/src for what the backends share (key_filter.hpp, ...).
+  target_include_directories(i2a_backend_${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${I2A_MIDDLEWARE_SRC})
   target_link_libraries(i2a_backend_${name} PRIVATE i2a_core ${ARG_LIBRARIES})
   target_include_directories(i2a_backend_${name} PRIVATE $<TARGET_PROPERTY:i2a_middleware,INTERFACE_INCLUDE_DIRECTORIES>)
   i2a_target_warnings(i2a_backend_${name})

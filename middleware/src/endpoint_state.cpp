@@ -22,7 +22,6 @@ void EndpointState::detach(const WaitSignal* signal) noexcept {
                    signals_.end());
 }
 
-
 void EndpointState::post_matched(std::int32_t current, std::int32_t change) noexcept {
     {
         std::lock_guard<std::mutex> lock(mutex_);
@@ -74,6 +73,13 @@ void EndpointState::post_liveliness_changed(std::int32_t alive_count, std::uint3
     std::lock_guard<std::mutex> lock(mutex_);
     counters_.alive_writers = alive_count;
     counters_.liveliness_changed += change;
+}
+
+void EndpointState::post_dropped(std::uint64_t filtered, std::uint64_t malformed) noexcept {
+    if (filtered == 0 && malformed == 0) return;
+    std::lock_guard<std::mutex> lock(mutex_);
+    counters_.filtered += filtered;
+    counters_.malformed += malformed;
 }
 
 EndpointCounters EndpointState::counters() const noexcept {

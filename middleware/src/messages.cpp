@@ -52,6 +52,8 @@ std::string_view default_topic(MessageKind kind) noexcept {
     return "?";
 }
 
+bool is_keyed(MessageKind kind) noexcept { return kind != MessageKind::Chat; }
+
 std::size_t serialized_size_bound(const msg::Observation& s) noexcept {
     return header + str(s.agent_id) + fixed(8) + fixed(8) + seq(s.features) + fixed(4) + fixed(4) + fixed(4) +
            seq(s.image_data) + fixed(4) + fixed(1) + str(s.text_state);

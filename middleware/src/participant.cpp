@@ -31,8 +31,23 @@ Participant::Participant(const TransportConfig& config) : config_(config) {
     backend_ = create_participant_backend(config_);
 }
 
-EndpointSpec Participant::make_spec(MessageKind kind, const QosProfile& qos, std::string_view topic) const {
+Participant Participant::adopt(const std::string& vendor, std::intptr_t native_handle) {
+    Participant p;
+    p.backend_ = adopt_participant_backend(vendor, native_handle);
+    p.config_.vendor = vendor;
+    p.config_.domain_id = p.backend_->domain_id();
+    p.config_.participant_name.clear();  // the application's participant keeps its own name
+    return p;
+}
+
+EndpointSpec Participant::make_spec(MessageKind kind, const QosProfile& qos, std::string_view topic,
+                                    const ReaderOptions* options) const {
     if (topic.empty()) throw ConfigError("", 0, "topic", "empty topic name");
+    if (options != nullptr && !options->keys.empty() && !is_keyed(kind)) {
+        throw ConfigError("", 0, "reader_options.keys",
+                          std::string(type_name(kind)) +
+                              " is not keyed, so a reader of it cannot filter by key (route by partition instead)");
+    }
     if (const auto problem = qos_check_for(config_.vendor)(qos)) {
         throw ConfigError("", 0, "qos." + qos.name, *problem);
     }
@@ -43,6 +58,7 @@ EndpointSpec Participant::make_spec(MessageKind kind, const QosProfile& qos, std
     spec.kind = kind;
     spec.topic = std::string(topic);
     spec.qos = qos;
+    if (options != nullptr) spec.keys = options->keys;
     return spec;
 }
 

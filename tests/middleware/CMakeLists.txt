@@ -2,7 +2,7 @@
 # cross-vendor interop and network tests (integration).
 i2a_add_test(middleware_config_test LABEL unit SOURCES config_test.cpp LIBRARIES i2a::middleware)
 
-add_executable(middleware_conformance conformance_test.cpp waitset_test.cpp)
+add_executable(middleware_conformance conformance_test.cpp reader_options_test.cpp waitset_test.cpp)
 target_link_libraries(middleware_conformance PRIVATE GTest::gtest GTest::gtest_main i2a::middleware)
 i2a_target_warnings(middleware_conformance)
 get_property(backends GLOBAL PROPERTY I2A_BACKENDS)

@@ -9,6 +9,8 @@
 #include <functional>
 #include <string>
 #include <thread>
+#include <utility>
+#include <vector>
 
 #include "i2a/middleware/backend_registry.hpp"
 #include "i2a/middleware/config.hpp"
@@ -17,6 +19,35 @@
 namespace i2a::test {
 
 using namespace std::chrono_literals;
+
+/// Whether this runs in CI ($CI is "true"), where every test must run.
+inline bool in_ci() {
+    const char* ci = std::getenv("CI");
+    return ci != nullptr && std::string(ci) == "true";
+}
+
+/// Ends a test that cannot run here (a vendor not compiled in, no network namespace): skipped with
+/// `reason`, except in CI, where it fails — a CI that cannot run a test must not pass it.
+#define I2A_CANNOT_RUN(reason)                                                                  \
+    do {                                                                                        \
+        if (::i2a::test::in_ci()) GTEST_FAIL() << "cannot run in CI (CI=true): " << reason;     \
+        GTEST_SKIP() << reason;                                                                 \
+    } while (false)
+
+/// I2A_CANNOT_RUN unless `vendor` is compiled in.
+#define I2A_REQUIRE_VENDOR(vendor)                                                      \
+    do {                                                                                \
+        if (!::i2a::mw::has_vendor(vendor)) I2A_CANNOT_RUN((vendor) << " not compiled in"); \
+    } while (false)
+
+/// The unshare invocation that gives a fresh network namespace here ("unshare -n" as root,
+/// "unshare -rn" through a user namespace otherwise), or empty when neither is allowed.
+inline std::string unshare_command() {
+    for (const std::string u : {"unshare -n", "unshare -rn"}) {
+        if (std::system((u + " true > /dev/null 2>&1").c_str()) == 0) return u;
+    }
+    return "";
+}
 
 /// The vendor this run tests: $I2A_TEST_VENDOR, else the first compiled-in one.
 inline std::string vendor_under_test() {
@@ -56,6 +87,14 @@ inline bool eventually(const std::function<bool()>& condition, std::chrono::mill
         std::this_thread::sleep_for(10ms);
     }
     return condition();
+}
+
+/// Reliable, volatile, keep-all: every sample a test writes stays until taken.
+inline mw::QosProfile keep_all_qos() {
+    mw::QosProfile q;
+    q.name = "test_keep_all";
+    q.history = mw::HistoryKind::KeepAll;
+    return q;
 }
 
 // ---- samples with every field set to a non-default, seed-dependent value ----
@@ -152,6 +191,28 @@ template <>
 inline msg::ChatMessage full_sample<msg::ChatMessage>(std::uint64_t s) { return full_chat(s); }
 template <>
 inline msg::AgentStatus full_sample<msg::AgentStatus>(std::uint64_t s) { return full_status(s); }
+
+/// A full observation of `agent` at `step`.
+inline msg::Observation observation_of(const std::string& agent, std::uint64_t step) {
+    msg::Observation o = full_observation(step);
+    o.agent_id = agent;
+    o.step = step;
+    return o;
+}
+
+/// (agent id, step) of samples, in the order a test saw them.
+using Seen = std::vector<std::pair<std::string, std::uint64_t>>;
+
+/// Takes from `reader` until `want` samples came (or the wait gives up, which fails the test).
+template <class R>
+Seen take_seen(R& reader, std::size_t want) {
+    Seen got;
+    EXPECT_TRUE(eventually([&] {
+        for (const auto& s : reader.take()) got.emplace_back(s.agent_id, s.step);
+        return got.size() >= want;
+    })) << "got " << got.size() << " of " << want;
+    return got;
+}
 
 // ---- field-by-field comparison (each field named in the failure) ----
 

@@ -16,9 +16,15 @@ i2a_add_test(cyclonedds_backend_test LABEL conformance SOURCES backend_test.cpp
   LIBRARIES i2a::middleware CycloneDDS::ddsc)
 target_include_directories(cyclonedds_backend_test PRIVATE ${support_dir})
 
+# The application's own entities, with idlc's types, next to i2a's.
+i2a_add_test(cyclonedds_host_test LABEL conformance SOURCES host_test.cpp
+  LIBRARIES i2a::middleware i2a_idl_cyclonedds CycloneDDS::ddsc)
+target_include_directories(cyclonedds_host_test PRIVATE ${support_dir})
+
 add_executable(cyclonedds_netns_peer netns_peer.cpp)
 target_link_libraries(cyclonedds_netns_peer PRIVATE i2a::middleware)
 i2a_target_warnings(cyclonedds_netns_peer)
 i2a_add_test(cyclonedds_netns_test LABEL integration SOURCES netns_test.cpp LIBRARIES i2a::middleware TIMEOUT 180)
 target_compile_definitions(cyclonedds_netns_test PRIVATE I2A_CYCLONEDDS_PEER="$<TARGET_FILE:cyclonedds_netns_peer>")
+target_include_directories(cyclonedds_netns_test PRIVATE ${support_dir})
 add_dependencies(cyclonedds_netns_test cyclonedds_netns_peer)

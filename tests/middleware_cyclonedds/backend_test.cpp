@@ -1,5 +1,5 @@
 // Conformance, Cyclone DDS only: what the backend does beyond the vendor-neutral contract, with
-// real participants. Each test uses its own domain id (from its name) and topics (from the pid).
+// real participants (living next to the application's own Cyclone entities: host_test.cpp). Each test uses its own domain id (from its name) and topics (from the pid).
 #include <dds/dds.h>
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -45,7 +45,7 @@ bool contains(const std::string& haystack, const std::string& needle) {
 class CycloneBackend : public ::testing::Test {
 protected:
     void SetUp() override {
-        if (!mw::has_vendor(cyclone)) GTEST_SKIP() << "cyclonedds not compiled in";
+        I2A_REQUIRE_VENDOR(cyclone);
         dir_ =
             std::filesystem::temp_directory_path() / ("i2a-cyclonedds-" + std::to_string(::getpid()) + "-" +
                                                       ::testing::UnitTest::GetInstance()->current_test_info()->name());
@@ -93,17 +93,6 @@ TEST_F(CycloneBackend, ParticipantsOfOneDomainShareItAndDeliverLocally) {
     EXPECT_EQ(transport_error(unicast), std::nullopt);
 }
 
-TEST_F(CycloneBackend, ADomainCreatedOutsideI2aIsReported) {
-    const mw::TransportConfig t = test_transport(cyclone);
-    const dds_entity_t raw = dds_create_participant(static_cast<dds_domainid_t>(t.domain_id), nullptr, nullptr);
-    ASSERT_GT(raw, 0);
-    const auto refused = transport_error(t);
-    (void)dds_delete(raw);
-    ASSERT_TRUE(refused.has_value());
-    EXPECT_TRUE(contains(*refused, "cyclonedds")) << *refused;
-    EXPECT_TRUE(contains(*refused, "outside i2a")) << *refused;
-}
-
 // ---- configuration Cyclone refuses: one error naming the vendor, the source and the reason ----
 
 TEST_F(CycloneBackend, AnUnknownInterfaceNamesVendorDomainAndInterface) {
@@ -124,9 +113,10 @@ TEST_F(CycloneBackend, AWellFormedVendorXmlCycloneRefusesNamesTheFile) {
                    "</CycloneDDS>\n");
     const auto refused = transport_error(t);
     ASSERT_TRUE(refused.has_value());
-    EXPECT_TRUE(contains(*refused, "cyclonedds")) << *refused;
+    EXPECT_TRUE(contains(*refused, "cyclonedds: cannot create domain " + std::to_string(t.domain_id))) << *refused;
     EXPECT_TRUE(contains(*refused, "vendor XML file '" + t.vendor_xml_file + "'")) << *refused;
-    EXPECT_TRUE(contains(*refused, "AllowMulticast")) << *refused;
+    // Which setting is wrong, Cyclone says in its log (the application's sink: see host_test.cpp).
+    EXPECT_TRUE(contains(*refused, "log")) << *refused;
     // Nothing is left behind: a good configuration for the same domain works right after.
     EXPECT_EQ(transport_error(test_transport(cyclone)), std::nullopt);
 }

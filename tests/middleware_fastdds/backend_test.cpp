@@ -1,7 +1,8 @@
 // Conformance, Fast DDS only: what the Fast DDS backend promises beyond the common contract —
 // takes that reuse the caller's buffers, concurrent writes on one writer, no false "nothing
 // available" after read(), more instances and samples than Fast DDS's defaults allow, the network
-// section, vendor XML, and errors that name the vendor.
+// section, vendor XML, and errors that name the vendor (the application's own entities next to
+// i2a's: host_test.cpp).
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -63,7 +64,7 @@ struct Link {
 class FastDds : public ::testing::Test {
 protected:
     void SetUp() override {
-        if (!mw::has_vendor("fastdds")) GTEST_SKIP() << "fastdds not compiled in";
+        I2A_REQUIRE_VENDOR("fastdds");
     }
 };
 
@@ -89,17 +90,6 @@ TEST_F(FastDds, TakeReusesTheCallersBuffers) {
         }
         buffer = out.image_data.data();
     }
-}
-
-TEST_F(FastDds, WriteLendsAndReturnsTheSamplesBuffers) {
-    mw::Participant p(fast());
-    auto writer = p.create_writer<msg::Instruction>(keep_all(), test_topic("instruction"));
-    msg::Instruction sample = full_instruction(4);
-    const msg::Instruction before = sample;
-    const float* embedding = sample.embedding.data();
-    ASSERT_TRUE(writer.write(sample));
-    EXPECT_EQ(sample.embedding.data(), embedding);
-    expect_same(sample, before);
 }
 
 // Each thread writes its own agent; a late joiner of a transient-local keep-last 1 writer then

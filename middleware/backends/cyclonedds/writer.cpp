@@ -44,7 +44,7 @@ public:
                         "cannot create the " + where);
     }
 
-    WriteStatus write(void* sample) noexcept override {
+    WriteStatus write(const void* sample) noexcept override {
         const dds_return_t rc = type_.write(handle(writer_), sample);
         if (rc == DDS_RETCODE_OK) return WriteStatus::Ok;
         return rc == DDS_RETCODE_TIMEOUT ? WriteStatus::Timeout : WriteStatus::Error;

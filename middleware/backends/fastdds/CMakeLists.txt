@@ -25,14 +25,14 @@ add_custom_command(
   COMMENT "fastddsgen: Fast DDS types from idl/*.idl"
   VERBATIM)
 
-# Internal: neither installed nor exported (i2a_add_backend's TYPES puts its objects into
-# i2a_middleware).
+# Internal, neither installed nor exported. The backend does not use these classes (its own type
+# support serialises the neutral structs); the wire tests compare bytes with them, and the raw
+# benchmark and the tests of an application's own entities use them as any Fast DDS program would.
 add_library(i2a_idl_fastdds STATIC ${i2a_fastdds_gen_sources})
 target_include_directories(i2a_idl_fastdds PUBLIC $<BUILD_INTERFACE:${i2a_fastdds_gen_root}>)
 target_link_libraries(i2a_idl_fastdds PUBLIC fastrtps fastcdr)
 
 # ---- the backend ----
 i2a_add_backend(fastdds
-  SOURCES participant.cpp qos.cpp writer.cpp reader.cpp
-  LIBRARIES fastrtps fastcdr tinyxml2::tinyxml2
-  TYPES i2a_idl_fastdds)
+  SOURCES participant.cpp qos.cpp reader.cpp type_support.cpp writer.cpp
+  LIBRARIES fastrtps fastcdr tinyxml2::tinyxml2)

@@ -1,11 +1,12 @@
 // i2a — the Fast DDS backend's private declarations: vendor handles, the shared participant core,
 // the one error helper, and the QoS mapping used by the writer and reader files.
 //
-// Ownership: a ParticipantCore owns the DomainParticipant and its topics. The participant backend
-// and every writer/reader hold it by shared_ptr, so the vendor participant outlives each endpoint
-// whatever order the API objects are destroyed in. Each endpoint owns its own publisher or
-// subscriber (partitions are per endpoint), its listener and its vendor writer or reader, declared
-// in that order so the vendor entity is deleted first and its listener only afterwards.
+// Ownership: a ParticipantCore owns the DomainParticipant (unless it adopted the application's)
+// and the topics it created. The participant backend and every writer/reader hold it by
+// shared_ptr, so the vendor participant outlives each endpoint whatever order the API objects are
+// destroyed in. Each endpoint owns its own publisher or subscriber (partitions are per endpoint),
+// its listener and its vendor writer or reader, declared in that order so the vendor entity is
+// deleted first and its listener only afterwards.
 #pragma once
 
 #include <fastdds/dds/domain/DomainParticipant.hpp>
@@ -25,6 +26,7 @@
 #include <mutex>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "i2a/middleware/transport.hpp"
 
@@ -53,6 +55,7 @@ const char* return_code_name(ReturnCode rc) noexcept;
 // ---- move-only vendor handles ----
 
 struct ParticipantDeleter {
+    bool owned = true;  ///< false for an adopted participant: the application deletes it
     void operator()(dds::DomainParticipant* p) const noexcept;
 };
 struct TopicDeleter {
@@ -119,10 +122,20 @@ private:
     std::int32_t id_ = -1;
 };
 
+/// A topic as an endpoint uses it. `foreign` is empty when the topic's type is i2a's own type
+/// support; otherwise it is the type support the application registered under the i2a type name on
+/// an adopted participant, which the endpoint bridges to (see foreign_type.hpp).
+struct TopicRef {
+    dds::Topic* topic = nullptr;
+    dds::TypeSupport foreign;
+};
+
 class ParticipantCore {
 public:
     /// Creates the vendor participant (network section and vendor XML applied). Throws TransportError.
     explicit ParticipantCore(const TransportConfig& config);
+    /// Adopts the application's participant (never deleted here).
+    explicit ParticipantCore(dds::DomainParticipant* adopted);
     ParticipantCore(const ParticipantCore&) = delete;
     ParticipantCore& operator=(const ParticipantCore&) = delete;
     ~ParticipantCore() = default;
@@ -131,9 +144,11 @@ public:
     const XmlDefaults& xml() const noexcept { return xml_; }
     std::int32_t domain_id() const noexcept { return domain_id_; }
 
-    /// The topic `name` of `kind`, registering the type and creating the topic on first use.
-    /// Throws TransportError when the name is already used with another type. Thread-safe.
-    dds::Topic& topic(const std::string& name, MessageKind kind);
+    /// The topic `name` of `kind`: registers i2a's type support for the kind unless the participant
+    /// already has one of that name (an adopted participant's application may have registered its
+    /// own), and creates the topic unless the participant has it already (then it is used, not
+    /// owned). Throws TransportError when the name is already used with another type. Thread-safe.
+    TopicRef topic(const std::string& name, MessageKind kind);
 
 private:
     static dds::DomainParticipant* create(dds::DomainParticipantFactory* factory, std::int32_t domain_id,
@@ -146,12 +161,15 @@ private:
     XmlDefaults xml_;
     std::int32_t domain_id_ = 0;
     std::mutex mutex_;
-    std::array<bool, message_kind_count> registered_{};
-    std::map<std::string, std::pair<MessageKind, TopicHandle>> topics_;
+    std::array<dds::TypeSupport, message_kind_count> types_{};  // empty until looked up
+    std::map<std::string, std::pair<MessageKind, TopicRef>> topics_;  // every topic an endpoint used
+    std::vector<TopicHandle> owned_topics_;  // the topics i2a created; deleted before participant_
 };
 
-/// Registers the thread-safe type support of `kind` on `participant` (defined with the wire types).
-void register_wire_type(dds::DomainParticipant& participant, MessageKind kind);
+/// i2a's type support of `kind` (a new NeutralTypeSupport, see type_support.hpp).
+dds::TypeSupport make_type_support(MessageKind kind);
+/// Whether `type` is i2a's own type support (of any kind).
+bool is_own_type_support(const dds::TypeSupport& type) noexcept;
 
 // ---- QoS mapping (qos.cpp) ----
 

@@ -1,7 +1,6 @@
 // The Fast DDS participant: vendor XML, the network section, type and topic registration, and the
 // backend's one error helper.
 #include <arpa/inet.h>
-#include <ifaddrs.h>
 #include <netdb.h>
 #include <netinet/in.h>
 #include <sys/socket.h>
@@ -19,8 +18,9 @@
 #include <set>
 
 #include "backend.hpp"
+#include "host_interfaces.hpp"
 #include "i2a/core/error.hpp"
-#include "wire_types.hpp"
+#include "type_support.hpp"
 
 namespace i2a::mw::fastdds {
 
@@ -59,6 +59,7 @@ std::string describe(const char* endpoint, const EndpointSpec& spec) {
 }
 
 void ParticipantDeleter::operator()(dds::DomainParticipant* p) const noexcept {
+    if (!owned) return;  // the application's participant: what i2a created on it is gone already
     // Everything i2a created is gone by now (endpoints hold the core); this catches the rest.
     p->delete_contained_entities();
     dds::DomainParticipantFactory::get_instance()->delete_participant(p);
@@ -66,38 +67,86 @@ void ParticipantDeleter::operator()(dds::DomainParticipant* p) const noexcept {
 
 // ---- types ----
 
-void register_wire_type(dds::DomainParticipant& participant, MessageKind kind) {
-    dds::TypeSupport type =
-        with_kind(kind, [](auto k) { return dds::TypeSupport(new SafeTypeSupport<decltype(k)::value>()); });
-    check(type.register_type(&participant), "registering type " + std::string(type_name(kind)));
+dds::TypeSupport make_type_support(MessageKind kind) {
+    return with_kind(kind, [](auto k) { return dds::TypeSupport(new NeutralTypeSupport<decltype(k)::value>()); });
+}
+
+bool is_own_type_support(const dds::TypeSupport& type) noexcept {
+    const eprosima::fastdds::dds::TopicDataType* t = type.get();
+    using K = MessageKind;
+    return dynamic_cast<const NeutralTypeSupport<K::Observation>*>(t) != nullptr ||
+           dynamic_cast<const NeutralTypeSupport<K::Action>*>(t) != nullptr ||
+           dynamic_cast<const NeutralTypeSupport<K::Instruction>*>(t) != nullptr ||
+           dynamic_cast<const NeutralTypeSupport<K::StopEvent>*>(t) != nullptr ||
+           dynamic_cast<const NeutralTypeSupport<K::Chat>*>(t) != nullptr ||
+           dynamic_cast<const NeutralTypeSupport<K::Status>*>(t) != nullptr;
 }
 
 // ---- vendor XML ----
 
 namespace {
 
-// The file's own default profiles. Fast DDS keeps defaults in one process-wide profile manager, so
-// asking it for "the default" would mix files of different participants; the names are read here.
-XmlDefaults scan_xml_defaults(const std::string& file) {
+bool is_named(const tinyxml2::XMLElement* e, const char* name) { return std::strcmp(e->Name(), name) == 0; }
+
+// Loads a vendor XML file's profiles without changing what Fast DDS keeps for the whole process on
+// the application's behalf. Fast DDS makes a profile marked is_default_profile="true" the default of
+// every participant, publisher and subscriber created afterwards — the application's too — so the
+// marks are taken out (their names are kept: i2a applies those profiles to its own endpoints), and
+// <log> (Fast DDS's log consumers) and <library_settings> are refused. The file is then loaded
+// from the edited text.
+XmlDefaults load_vendor_xml(dds::DomainParticipantFactory& factory, const std::string& file) {
     XmlDefaults out;
     out.file = file;
     tinyxml2::XMLDocument doc;
-    if (doc.LoadFile(file.c_str()) != tinyxml2::XML_SUCCESS) return out;  // Fast DDS reports it below
-    const tinyxml2::XMLElement* profiles = doc.FirstChildElement("profiles");
-    if (profiles == nullptr) {
-        const tinyxml2::XMLElement* root = doc.FirstChildElement("dds");
-        if (root != nullptr) profiles = root->FirstChildElement("profiles");
+    if (doc.LoadFile(file.c_str()) != tinyxml2::XML_SUCCESS) {
+        throw ConfigError(file, doc.ErrorLineNum(), "transport.vendor_xml", "vendor XML does not parse");
     }
-    if (profiles == nullptr) return out;
-    for (const tinyxml2::XMLElement* e = profiles->FirstChildElement(); e != nullptr; e = e->NextSiblingElement()) {
-        const char* is_default = e->Attribute("is_default_profile");
-        const char* name = e->Attribute("profile_name");
-        if (name == nullptr || is_default == nullptr || std::strcmp(is_default, "true") != 0) continue;
-        const std::string element = e->Name();
-        if (element == "participant") out.participant = name;
-        if (element == "data_writer" || element == "publisher") out.data_writer = name;
-        if (element == "data_reader" || element == "subscriber") out.data_reader = name;
+    std::vector<tinyxml2::XMLElement*> profile_lists;
+    for (tinyxml2::XMLElement* top = doc.FirstChildElement(); top != nullptr; top = top->NextSiblingElement()) {
+        std::vector<tinyxml2::XMLElement*> level{top};
+        if (is_named(top, "dds")) {
+            level.clear();
+            for (auto* e = top->FirstChildElement(); e != nullptr; e = e->NextSiblingElement()) level.push_back(e);
+        }
+        for (tinyxml2::XMLElement* e : level) {
+            if (is_named(e, "log") || is_named(e, "library_settings")) {
+                throw ConfigError(file, e->GetLineNum(), "transport.vendor_xml",
+                                  std::string("<") + e->Name() +
+                                      "> is not applied by i2a: Fast DDS keeps it for the whole process, which belongs "
+                                      "to the application (set it in the application, or in "
+                                      "FASTRTPS_DEFAULT_PROFILES_FILE)");
+            }
+            if (is_named(e, "profiles")) profile_lists.push_back(e);
+        }
     }
+    for (tinyxml2::XMLElement* profiles : profile_lists) {
+        for (tinyxml2::XMLElement* e = profiles->FirstChildElement(); e != nullptr; e = e->NextSiblingElement()) {
+            const char* is_default = e->Attribute("is_default_profile");
+            const char* name = e->Attribute("profile_name");
+            if (is_default == nullptr) continue;
+            const bool marked = std::strcmp(is_default, "true") == 0;
+            if (marked && name != nullptr) {
+                const std::string element = e->Name();
+                if (element == "participant") out.participant = name;
+                if (element == "data_writer" || element == "publisher") out.data_writer = name;
+                if (element == "data_reader" || element == "subscriber") out.data_reader = name;
+            }
+            e->DeleteAttribute("is_default_profile");
+        }
+    }
+    tinyxml2::XMLPrinter printer;
+    doc.Print(&printer);
+    const std::string text(printer.CStr(), static_cast<std::size_t>(printer.CStrSize() - 1));
+    // Fast DDS refuses a profile name it already has, so a text is loaded once per process (as
+    // load_XML_profiles_file does for a file name); another participant of the same file reuses it.
+    static std::mutex mutex;
+    static std::set<std::string> loaded;
+    std::lock_guard<std::mutex> lock(mutex);
+    if (loaded.count(text) != 0) return out;
+    if (factory.load_XML_profiles_string(text.data(), text.size()) != ReturnCode::RETCODE_OK) {
+        fail("vendor XML '" + file + "'", "not a valid Fast DDS profiles file (Fast DDS's log above says why)");
+    }
+    loaded.insert(text);
     return out;
 }
 
@@ -115,46 +164,12 @@ bool is_ipv4(const std::string& text) {
 
 bool is_loopback(const std::string& ipv4) { return ipv4.rfind("127.", 0) == 0; }
 
-struct HostAddress {
-    std::string interface;
-    std::string ipv4;
-};
-
-std::vector<HostAddress> host_addresses() {
-    std::vector<HostAddress> out;
-    ifaddrs* list = nullptr;
-    if (getifaddrs(&list) != 0) return out;
-    for (const ifaddrs* it = list; it != nullptr; it = it->ifa_next) {
-        if (it->ifa_addr == nullptr || it->ifa_addr->sa_family != AF_INET) continue;
-        char text[INET_ADDRSTRLEN] = {};
-        const auto* addr = reinterpret_cast<const sockaddr_in*>(it->ifa_addr);
-        if (inet_ntop(AF_INET, &addr->sin_addr, text, sizeof(text)) != nullptr) out.push_back({it->ifa_name, text});
-    }
-    freeifaddrs(list);
-    return out;
-}
-
 // Interface names and addresses to the IPv4 addresses Fast DDS's whitelist wants (2.9 matches
 // addresses only, and silently drops every entry it does not find, so unknown entries fail here).
 std::vector<std::string> whitelist(const std::vector<std::string>& entries) {
-    const std::vector<HostAddress> host = host_addresses();
-    std::vector<std::string> out;
-    for (const std::string& entry : entries) {
-        bool found = false;
-        for (const HostAddress& h : host) {
-            if (h.interface == entry || h.ipv4 == entry) {
-                if (std::find(out.begin(), out.end(), h.ipv4) == out.end()) out.push_back(h.ipv4);
-                found = true;
-            }
-        }
-        if (!found) {
-            std::string have;
-            for (const HostAddress& h : host) have += (have.empty() ? "" : ", ") + h.interface + " " + h.ipv4;
-            fail("transport.network.interfaces",
-                 "'" + entry + "' is neither an IPv4 interface nor an address of this host (it has: " + have + ")");
-        }
-    }
-    return out;
+    ResolvedInterfaces resolved = resolve_interfaces(entries);
+    if (!resolved.problem.empty()) fail("transport.network.interfaces", resolved.problem);
+    return std::move(resolved.addresses);
 }
 
 std::string resolve_peer(const std::string& peer) {
@@ -246,12 +261,30 @@ void apply_network(const NetworkConfig& net, std::int32_t domain_id, dds::Domain
 std::mutex ids_mutex;
 std::set<std::int32_t> ids_in_use;
 
+// The ids of the participants of this process that i2a did not make (the application's): the
+// little-endian bytes 8..11 of a Fast DDS participant's GUID prefix. Asking Fast DDS for an id one
+// of them holds must never happen: the participant Fast DDS then fails to enable has that one's GUID,
+// and deleting it breaks the application's participant.
+std::set<std::int32_t> ids_of_other_participants() {
+    std::set<std::int32_t> ids;
+    auto* factory = dds::DomainParticipantFactory::get_instance();
+    for (dds::DomainId_t domain = 0; domain <= static_cast<dds::DomainId_t>(max_domain_id); ++domain) {
+        for (const dds::DomainParticipant* p : factory->lookup_participants(domain)) {
+            const auto& prefix = p->guid().guidPrefix.value;
+            ids.insert(static_cast<std::int32_t>(std::uint32_t{prefix[8]} | std::uint32_t{prefix[9]} << 8 |
+                                                 std::uint32_t{prefix[10]} << 16 | std::uint32_t{prefix[11]} << 24));
+        }
+    }
+    return ids;
+}
+
 }  // namespace
 
 ParticipantIdLease ParticipantIdLease::acquire() {
     std::lock_guard<std::mutex> lock(ids_mutex);
+    const std::set<std::int32_t> others = ids_of_other_participants();
     std::int32_t id = 0;
-    while (ids_in_use.count(id) != 0) ++id;
+    while (ids_in_use.count(id) != 0 || others.count(id) != 0) ++id;
     ids_in_use.insert(id);
     return ParticipantIdLease(id);
 }
@@ -280,10 +313,7 @@ ParticipantCore::ParticipantCore(const TransportConfig& config) : domain_id_(con
     dds::DomainParticipantQos qos;
     if (!config.vendor_xml_file.empty()) {
         const std::string& file = config.vendor_xml_file;
-        if (factory->load_XML_profiles_file(file) != ReturnCode::RETCODE_OK) {
-            fail("vendor XML '" + file + "'", "not a valid Fast DDS profiles file (Fast DDS's log above says why)");
-        }
-        xml_ = scan_xml_defaults(file);
+        xml_ = load_vendor_xml(*factory, file);
         if (!xml_.participant.empty()) {
             check(factory->get_participant_qos_from_profile(xml_.participant, qos),
                   "participant profile '" + xml_.participant + "' of vendor XML '" + file + "'");
@@ -298,13 +328,7 @@ ParticipantCore::ParticipantCore(const TransportConfig& config) : domain_id_(con
     }
     id_ = ParticipantIdLease::acquire();
     qos.wire_protocol().participant_id = id_.id();
-    participant_.reset(create(factory, config.domain_id, qos));
-    if (!participant_) {
-        // A participant made without i2a in this process may hold that id: let Fast DDS number it.
-        id_ = ParticipantIdLease();
-        qos.wire_protocol().participant_id = -1;
-        participant_.reset(check_created(create(factory, config.domain_id, qos), what));
-    }
+    participant_.reset(check_created(create(factory, config.domain_id, qos), what));
 }
 
 dds::DomainParticipant* ParticipantCore::create(dds::DomainParticipantFactory* factory, std::int32_t domain_id,
@@ -312,7 +336,10 @@ dds::DomainParticipant* ParticipantCore::create(dds::DomainParticipantFactory* f
     return factory->create_participant(static_cast<dds::DomainId_t>(domain_id), qos, nullptr, dds::StatusMask::none());
 }
 
-dds::Topic& ParticipantCore::topic(const std::string& name, MessageKind kind) {
+ParticipantCore::ParticipantCore(dds::DomainParticipant* adopted)
+    : participant_(adopted, ParticipantDeleter{false}), domain_id_(static_cast<std::int32_t>(adopted->get_domain_id())) {}
+
+TopicRef ParticipantCore::topic(const std::string& name, MessageKind kind) {
     std::lock_guard<std::mutex> lock(mutex_);
     const auto it = topics_.find(name);
     if (it != topics_.end()) {
@@ -320,17 +347,35 @@ dds::Topic& ParticipantCore::topic(const std::string& name, MessageKind kind) {
             fail("topic '" + name + "'", "already used with type " + std::string(type_name(it->second.first)) +
                                              " in this participant, not " + std::string(type_name(kind)));
         }
-        return *it->second.second;
+        return it->second.second;
     }
-    const auto index = static_cast<std::size_t>(kind);
-    if (!registered_[index]) {
-        register_wire_type(*participant_, kind);
-        registered_[index] = true;
+    const std::string type = std::string(type_name(kind));
+    dds::TypeSupport& registered = types_[static_cast<std::size_t>(kind)];
+    if (registered.empty()) {
+        // On an adopted participant the application may have registered a type support of this
+        // name already (fastddsgen's, say): Fast DDS keeps one per name, so i2a bridges to it.
+        registered = participant_->find_type(type);
+        if (registered.empty()) {
+            registered = make_type_support(kind);
+            check(registered.register_type(participant_.get()), "registering type " + type);
+        }
     }
-    dds::Topic* created = participant_->create_topic(name, std::string(type_name(kind)), dds::TOPIC_QOS_DEFAULT);
-    TopicHandle topic(check_created(created, "topic '" + name + "'"), TopicDeleter{participant_.get()});
-    dds::Topic& ref = *topic;
-    topics_.emplace(name, std::make_pair(kind, std::move(topic)));
+    TopicRef ref;
+    if (!is_own_type_support(registered)) ref.foreign = registered;
+    if (dds::TopicDescription* existing = participant_->lookup_topicdescription(name)) {
+        // The application's topic of that name on an adopted participant: used, never deleted.
+        ref.topic = dynamic_cast<dds::Topic*>(existing);
+        if (ref.topic == nullptr || existing->get_type_name() != type) {
+            fail("topic '" + name + "'", "the participant already has it as a " +
+                                             std::string(ref.topic == nullptr ? "content-filtered topic" : "topic") +
+                                             " of type " + existing->get_type_name() + ", not " + type);
+        }
+    } else {
+        dds::Topic* created = participant_->create_topic(name, type, dds::TOPIC_QOS_DEFAULT);
+        owned_topics_.emplace_back(check_created(created, "topic '" + name + "'"), TopicDeleter{participant_.get()});
+        ref.topic = created;
+    }
+    topics_.emplace(name, std::make_pair(kind, ref));
     return ref;
 }
 
@@ -338,9 +383,10 @@ namespace {
 
 class FastParticipant final : public ParticipantBackend {
 public:
-    explicit FastParticipant(const TransportConfig& config) : core_(std::make_shared<ParticipantCore>(config)) {}
+    explicit FastParticipant(std::shared_ptr<ParticipantCore> core) : core_(std::move(core)) {}
 
     const char* vendor() const noexcept override { return vendor_name; }
+    std::int32_t domain_id() const noexcept override { return core_->domain_id(); }
 
     std::unique_ptr<WriterBackend> create_writer(const EndpointSpec& spec, EndpointState& state) override {
         return make_writer(core_, spec, state);
@@ -357,7 +403,14 @@ private:
 }  // namespace
 
 std::unique_ptr<ParticipantBackend> create_participant(const TransportConfig& config) {
-    return std::make_unique<FastParticipant>(config);
+    return std::make_unique<FastParticipant>(std::make_shared<ParticipantCore>(config));
+}
+
+std::unique_ptr<ParticipantBackend> adopt_participant(std::intptr_t native) {
+    // Fast DDS offers no way to check that a pointer is a live participant; this is the caller's
+    // promise (Participant::adopt documents it).
+    auto* participant = reinterpret_cast<dds::DomainParticipant*>(native);
+    return std::make_unique<FastParticipant>(std::make_shared<ParticipantCore>(participant));
 }
 
 }  // namespace i2a::mw::fastdds

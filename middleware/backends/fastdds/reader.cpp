@@ -1,5 +1,7 @@
-// The Fast DDS reader: takes straight into the caller's buffers, reads with loans, counts what is
-// available without a false zero, and a listener that only posts to EndpointState.
+// The Fast DDS reader: takes and reads straight into the caller's buffers through slots (or through
+// the application's type support on an adopted participant), drops excluded keys before
+// deserialising, counts what is available without a false zero, and a listener that only posts to
+// EndpointState.
 #include <fastdds/dds/core/LoanableSequence.hpp>
 #include <fastdds/dds/subscriber/DataReaderListener.hpp>
 #include <fastdds/dds/core/UserAllocatedSequence.hpp>
@@ -8,10 +10,12 @@
 #include <atomic>
 #include <cstdlib>
 #include <limits>
+#include <mutex>
+#include <optional>
 #include <vector>
 
 #include "backend.hpp"
-#include "wire_types.hpp"
+#include "foreign_type.hpp"
 
 namespace i2a::mw::fastdds {
 
@@ -66,9 +70,12 @@ struct ReturnLoan {
     ~ReturnLoan() { reader.return_loan(data, infos); }
 };
 
+// The element type of a loaned sequence whose samples belong to a foreign type support.
+struct Opaque {};
+
 template <MessageKind K>
 class FastReader final : public ReaderBackend {
-    using W = Wire<K>;
+    using N = Neutral<K>;
 
 public:
     FastReader(std::shared_ptr<ParticipantCore> core, const EndpointSpec& spec, EndpointState& state)
@@ -77,93 +84,44 @@ public:
                                                                            dds::StatusMask::none()),
                                     "subscriber for " + describe("reader", spec)),
                       SubscriberDeleter{&core_->participant()}),
+          state_(state),
+          filter_(spec.keys),
           listener_(state) {
-        dds::Topic& topic = core_->topic(spec.topic, spec.kind);
+        const TopicRef topic = core_->topic(spec.topic, spec.kind);
+        if (!topic.foreign.empty()) foreign_.emplace(topic.foreign, describe("reader", spec));
         const dds::DataReaderQos qos = reader_qos(*core_, *subscriber_, spec.qos);
         reader_ = DataReaderHandle(
-            check_created(subscriber_->create_datareader(&topic, qos, &listener_, ReaderListener::mask()),
+            check_created(subscriber_->create_datareader(topic.topic, qos, &listener_, ReaderListener::mask()),
                           describe("reader", spec)),
             DataReaderDeleter{subscriber_.get()});
     }
 
     bool take_one(void* out, SampleInfo* info) noexcept override {
-        auto& neutral = *static_cast<typename W::Neutral*>(out);
         // take() wants an owned SampleInfo slot; one per thread allocates once, and keeps
         // concurrent takers apart.
         thread_local dds::SampleInfoSeq infos(1);
-        for (;;) {
-            typename W::Generated wire;
-            try {
-                W::to_wire(neutral, wire);  // Fast DDS deserialises into the caller's old buffers
-            } catch (const std::exception&) {
-                return false;
-            }
-            void* slot[1] = {&wire};
-            dds::UserAllocatedSequence data(slot, 1);
-            infos.length(0);
-            ReturnCode rc = ReturnCode::RETCODE_ERROR;
-            try {
-                rc = reader_->take(data, infos, 1, dds::ANY_SAMPLE_STATE, dds::ANY_VIEW_STATE, dds::ANY_INSTANCE_STATE);
-            } catch (const std::exception&) {
-                rc = ReturnCode::RETCODE_ERROR;
-            }
-            const bool got = rc == ReturnCode::RETCODE_OK && data.length() == 1;
-            const bool valid = got && infos[0].valid_data;
-            // With a valid sample this hands the caller the received data; otherwise its own
-            // buffers and values come back untouched. Sizes only shrink or stay: cannot throw
-            // for anything but AgentStatus counters that grew, which it then reports as no sample.
-            try {
-                W::from_wire(wire, neutral);
-            } catch (const std::exception&) {
-                return false;
-            }
-            if (!got) return false;
-            if (valid) {
-                if (info != nullptr) {
-                    info->source_timestamp_ns = infos[0].source_timestamp.to_ns();
-                    info->reception_timestamp_ns = infos[0].reception_timestamp.to_ns();
-                }
-                return true;
-            }
-            // A dispose or unregister notice: consumed, keep looking.
+        TakeSlot<N> slot(*static_cast<N*>(out), &filter_);
+        const bool got = foreign_ ? take_through_foreign(slot, infos) : take_into(slot, infos);
+        state_.post_dropped(slot.filtered, slot.malformed);
+        if (got && info != nullptr) {
+            info->source_timestamp_ns = infos[0].source_timestamp.to_ns();
+            info->reception_timestamp_ns = infos[0].reception_timestamp.to_ns();
         }
+        return got;
     }
 
     std::size_t read_all(void* out_vector, std::size_t max) noexcept override {
-        auto& out = *static_cast<std::vector<typename W::Neutral>*>(out_vector);
+        auto& out = *static_cast<std::vector<N>*>(out_vector);
         // From now on get_unread_count() misses the samples read here: see available().
         read_all_used_.store(true, std::memory_order_release);
+        TakeSlot<N> counts;  // what this read dropped, over every sample
         std::size_t appended = 0;
-        dds::InstanceHandle_t previous = dds::HANDLE_NIL;
         try {
-            // Instance by instance: one read() returns at most max_samples_per_read samples and
-            // would return the same first ones again.
-            while (appended < max) {
-                dds::LoanableSequence<typename W::Generated> data;
-                dds::SampleInfoSeq infos;
-                const auto limit = static_cast<std::int32_t>(
-                    std::min<std::size_t>(max - appended, std::numeric_limits<std::int32_t>::max()));
-                const ReturnCode rc = reader_->read_next_instance(data, infos, limit, previous, dds::ANY_SAMPLE_STATE,
-                                                                  dds::ANY_VIEW_STATE, dds::ANY_INSTANCE_STATE);
-                if (rc != ReturnCode::RETCODE_OK) break;
-                const ReturnLoan loan{*reader_, data, infos};
-                for (dds::LoanableCollection::size_type i = 0; i < infos.length(); ++i) {
-                    if (!infos[i].valid_data) continue;
-                    typename W::Generated copy(data[i]);  // the loaned sample stays Fast DDS's
-                    typename W::Neutral sample;
-                    W::from_wire(copy, sample);
-                    out.push_back(std::move(sample));
-                    ++appended;
-                }
-                read_marked_.fetch_add(static_cast<std::size_t>(infos.length()), std::memory_order_acq_rel);
-                // An unkeyed topic has one instance whose handle is HANDLE_NIL: no next one.
-                const bool last = infos.length() == 0 || infos[0].instance_handle == previous;
-                if (infos.length() > 0) previous = infos[0].instance_handle;
-                if (last) break;
-            }
+            appended = foreign_ ? read_through_foreign(out, max, counts) : read_into(out, max, counts);
         } catch (const std::exception&) {
             // Out of memory while copying: what was appended stays.
         }
+        state_.post_dropped(counts.filtered, counts.malformed);
         return appended;
     }
 
@@ -171,7 +129,8 @@ public:
     // cache. From then on, zero comes only from Fast DDS's own look at the cache
     // (get_first_untaken_info), so it is never a false zero, and the count adds every sample
     // read_all has marked since the cache was last seen empty: an upper bound (except for the
-    // instant between a read and its count, when it is still at least one).
+    // instant between a read and its count, when it is still at least one). Samples of excluded
+    // keys are counted until a take or read drops them (each does, before it returns).
     std::size_t available() noexcept override {
         const auto unread = static_cast<std::size_t>(reader_->get_unread_count());
         if (!read_all_used_.load(std::memory_order_acquire)) return unread;
@@ -186,10 +145,128 @@ public:
     }
 
 private:
-    // Destroyed bottom-up: the vendor reader, then its listener, then its subscriber, then the core.
+    ReturnCode take_next(void* sample, dds::SampleInfoSeq& infos) noexcept {
+        void* buffer[1] = {sample};
+        dds::UserAllocatedSequence data(buffer, 1);
+        infos.length(0);
+        try {
+            const ReturnCode rc =
+                reader_->take(data, infos, 1, dds::ANY_SAMPLE_STATE, dds::ANY_VIEW_STATE, dds::ANY_INSTANCE_STATE);
+            return rc == ReturnCode::RETCODE_OK && data.length() != 1 ? ReturnCode::RETCODE_NO_DATA : rc;
+        } catch (const std::exception&) {
+            return ReturnCode::RETCODE_ERROR;
+        }
+    }
+
+    // Fast DDS deserialises straight into the caller's struct through the slot; a sample the slot
+    // refuses (excluded key, undecodable) is removed by that same take, which goes on to the next.
+    bool take_into(TakeSlot<N>& slot, dds::SampleInfoSeq& infos) noexcept {
+        for (;;) {
+            if (take_next(&slot, infos) != ReturnCode::RETCODE_OK) return false;
+            if (infos[0].valid_data) return true;
+            // A dispose or unregister notice: consumed, keep looking.
+        }
+    }
+
+    bool take_through_foreign(TakeSlot<N>& slot, dds::SampleInfoSeq& infos) noexcept {
+        std::lock_guard<std::mutex> lock(foreign_mutex_);
+        for (;;) {
+            if (take_next(foreign_->object(), infos) != ReturnCode::RETCODE_OK) return false;
+            if (infos[0].valid_data && foreign_->from_foreign(foreign_->object(), slot)) return true;
+        }
+    }
+
+    // Reads instance by instance (one read() returns at most max_samples_per_read samples and would
+    // return the same first ones again) into slots over structs of our own, growing them until an
+    // instance fits.
+    std::size_t read_into(std::vector<N>& out, std::size_t max, TakeSlot<N>& counts) {
+        std::size_t appended = 0;
+        dds::InstanceHandle_t previous = dds::HANDLE_NIL;
+        std::vector<N> samples;
+        std::vector<TakeSlot<N>> slots;
+        std::vector<void*> buffers;
+        while (appended < max) {
+            const std::size_t limit =
+                std::min<std::size_t>(max - appended, static_cast<std::size_t>(std::numeric_limits<std::int32_t>::max()));
+            std::size_t size = std::min<std::size_t>(limit, 16);
+            std::optional<dds::SampleInfoSeq> infos;  // made anew per read: Fast DDS wants it alike to `data`
+            std::int32_t got = 0;
+            for (;;) {
+                samples.resize(size);
+                slots.clear();
+                buffers.clear();
+                for (N& s : samples) slots.emplace_back(s, &filter_);
+                for (TakeSlot<N>& s : slots) buffers.push_back(&s);
+                dds::UserAllocatedSequence data(buffers.data(), static_cast<std::int32_t>(size));
+                infos.emplace(static_cast<std::int32_t>(size));  // owned, of data's maximum...
+                infos->length(0);                                 // ... and empty, as data is
+                const ReturnCode rc = reader_->read_next_instance(data, *infos, static_cast<std::int32_t>(size), previous,
+                                                                  dds::ANY_SAMPLE_STATE, dds::ANY_VIEW_STATE,
+                                                                  dds::ANY_INSTANCE_STATE);
+                for (const TakeSlot<N>& s : slots) {
+                    counts.filtered += s.filtered;  // each dropped sample left the cache: counted once
+                    counts.malformed += s.malformed;
+                }
+                if (rc != ReturnCode::RETCODE_OK) return appended;
+                got = data.length();
+                if (static_cast<std::size_t>(got) < size || size == limit) break;
+                size = std::min(limit, 2 * size);  // the instance may hold more: read it again, larger
+            }
+            for (std::int32_t i = 0; i < got; ++i) {
+                if (!(*infos)[i].valid_data) continue;
+                out.push_back(std::move(samples[static_cast<std::size_t>(i)]));
+                ++appended;
+            }
+            read_marked_.fetch_add(static_cast<std::size_t>(got), std::memory_order_acq_rel);
+            // An unkeyed topic has one instance whose handle is HANDLE_NIL: no next one.
+            const bool last = got == 0 || (*infos)[0].instance_handle == previous;
+            if (got > 0) previous = (*infos)[0].instance_handle;
+            if (last) break;
+        }
+        return appended;
+    }
+
+    // The foreign type support's own loans, decoded one by one.
+    std::size_t read_through_foreign(std::vector<N>& out, std::size_t max, TakeSlot<N>& counts) {
+        std::lock_guard<std::mutex> lock(foreign_mutex_);
+        std::size_t appended = 0;
+        dds::InstanceHandle_t previous = dds::HANDLE_NIL;
+        while (appended < max) {
+            dds::LoanableSequence<Opaque> data;
+            dds::SampleInfoSeq infos;
+            const auto limit = static_cast<std::int32_t>(
+                std::min<std::size_t>(max - appended, std::numeric_limits<std::int32_t>::max()));
+            const ReturnCode rc = reader_->read_next_instance(data, infos, limit, previous, dds::ANY_SAMPLE_STATE,
+                                                              dds::ANY_VIEW_STATE, dds::ANY_INSTANCE_STATE);
+            if (rc != ReturnCode::RETCODE_OK) break;
+            const ReturnLoan loan{*reader_, data, infos};
+            for (dds::LoanableCollection::size_type i = 0; i < infos.length(); ++i) {
+                if (!infos[i].valid_data) continue;
+                N sample;
+                TakeSlot<N> slot(sample, &filter_);
+                const bool ok = foreign_->from_foreign(const_cast<void*>(data.buffer()[i]), slot);
+                counts.filtered += slot.filtered;
+                counts.malformed += slot.malformed;
+                if (!ok) continue;
+                out.push_back(std::move(sample));
+                ++appended;
+            }
+            read_marked_.fetch_add(static_cast<std::size_t>(infos.length()), std::memory_order_acq_rel);
+            const bool last = infos.length() == 0 || infos[0].instance_handle == previous;
+            if (infos.length() > 0) previous = infos[0].instance_handle;
+            if (last) break;
+        }
+        return appended;
+    }
+
+    // Destroyed bottom-up: the vendor reader, then the bridge, its listener, its subscriber, the core.
     std::shared_ptr<ParticipantCore> core_;
     SubscriberHandle subscriber_;
+    EndpointState& state_;
+    const KeyFilter filter_;
     ReaderListener listener_;
+    std::mutex foreign_mutex_;
+    std::optional<ForeignBridge<K>> foreign_;
     DataReaderHandle reader_;
     std::atomic<bool> read_all_used_{false};
     std::atomic<std::size_t> read_marked_{0};

@@ -1,9 +1,13 @@
-// The Fast DDS writer: lends the caller's buffers to a per-call generated object, and a listener
-// that only posts to EndpointState.
+// The Fast DDS writer: hands Fast DDS a slot pointing at the caller's sample, which i2a's type
+// support serialises straight from (or, on an adopted participant with the application's type
+// support, goes through it), and a listener that only posts to EndpointState.
 #include <fastdds/dds/publisher/DataWriterListener.hpp>
 
+#include <mutex>
+#include <optional>
+
 #include "backend.hpp"
-#include "wire_types.hpp"
+#include "foreign_type.hpp"
 
 namespace i2a::mw::fastdds {
 
@@ -39,7 +43,7 @@ private:
 
 template <MessageKind K>
 class FastWriter final : public WriterBackend {
-    using W = Wire<K>;
+    using N = Neutral<K>;
 
 public:
     FastWriter(std::shared_ptr<ParticipantCore> core, const EndpointSpec& spec, EndpointState& state)
@@ -49,34 +53,32 @@ public:
                                    "publisher for " + describe("writer", spec)),
                      PublisherDeleter{&core_->participant()}),
           listener_(state) {
-        dds::Topic& topic = core_->topic(spec.topic, spec.kind);
+        const TopicRef topic = core_->topic(spec.topic, spec.kind);
+        if (!topic.foreign.empty()) foreign_.emplace(topic.foreign, describe("writer", spec));
         const dds::DataWriterQos qos = writer_qos(*core_, *publisher_, spec.qos);
         writer_ = DataWriterHandle(
-            check_created(publisher_->create_datawriter(&topic, qos, &listener_, WriterListener::mask()),
+            check_created(publisher_->create_datawriter(topic.topic, qos, &listener_, WriterListener::mask()),
                           describe("writer", spec)),
             DataWriterDeleter{publisher_.get()});
     }
 
-    WriteStatus write(void* sample) noexcept override {
-        // The caller's buffers are lent for the call (the interface hands us a mutable sample
-        // for that reason) and given back below.
-        auto& neutral = *static_cast<typename W::Neutral*>(sample);
-        // One generated object per call, so concurrent writes on this writer share nothing of ours;
-        // constructing it allocates nothing (empty strings and vectors).
-        typename W::Generated wire;
-        try {
-            W::to_wire(neutral, wire);  // throws (AgentStatus only) before lending anything
-        } catch (const std::exception&) {
-            return WriteStatus::Error;
-        }
+    WriteStatus write(const void* sample) noexcept override {
+        const N& neutral = *static_cast<const N*>(sample);
         ReturnCode rc = ReturnCode::RETCODE_ERROR;
         try {
-            rc = writer_->write(&wire, dds::HANDLE_NIL);
+            if (foreign_) {
+                std::lock_guard<std::mutex> lock(foreign_mutex_);
+                if (!foreign_->to_foreign(neutral)) return WriteStatus::Error;
+                rc = writer_->write(foreign_->object(), dds::HANDLE_NIL);
+            } else {
+                // The slot lives on this stack: concurrent writes share nothing of ours, and Fast
+                // DDS only reads the sample through it (getKey, the size, serialize).
+                WriteSlot<N> slot(neutral);
+                rc = writer_->write(&slot, dds::HANDLE_NIL);
+            }
         } catch (const std::exception&) {
             rc = ReturnCode::RETCODE_ERROR;
         }
-        // Cannot throw: the sizes it restores are the ones to_wire just made.
-        W::from_wire(wire, neutral);
         switch (rc()) {
             case ReturnCode::RETCODE_OK: return WriteStatus::Ok;
             case ReturnCode::RETCODE_TIMEOUT: return WriteStatus::Timeout;
@@ -89,10 +91,12 @@ public:
     }
 
 private:
-    // Destroyed bottom-up: the vendor writer, then its listener, then its publisher, then the core.
+    // Destroyed bottom-up: the vendor writer, then the bridge, its listener, its publisher, the core.
     std::shared_ptr<ParticipantCore> core_;
     PublisherHandle publisher_;
     WriterListener listener_;
+    std::mutex foreign_mutex_;
+    std::optional<ForeignBridge<K>> foreign_;
     DataWriterHandle writer_;
 };
 

@@ -1,6 +1,8 @@
 // i2a — the compiled-in DDS backends, chosen by name at run time.
 #pragma once
 
+#include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -22,5 +24,10 @@ QosCheck qos_check_for(const std::string& vendor, const std::string& where = "tr
 /// (listing the compiled-in ones) or an out-of-range domain, i2a::TransportError when the vendor
 /// refuses.
 std::unique_ptr<ParticipantBackend> create_participant_backend(const TransportConfig& config);
+
+/// Wraps a participant the application created with `vendor`'s own API (see Participant::adopt).
+/// Throws i2a::ConfigError for an unknown vendor or a zero handle, i2a::TransportError when the
+/// vendor says it is not a participant.
+std::unique_ptr<ParticipantBackend> adopt_participant_backend(const std::string& vendor, std::intptr_t native);
 
 }  // namespace i2a::mw

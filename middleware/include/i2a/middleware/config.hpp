@@ -25,9 +25,13 @@ struct NetworkConfig {
     std::int32_t max_participant_index = 32;
 };
 
+/// The vendor a TransportConfig names by default: "cyclonedds" when it is compiled in, else the other
+/// compiled-in one ("none" when the build has no DDS backend, which every use then reports).
+std::string default_vendor();
+
 /// What a Participant is made from.
 struct TransportConfig {
-    std::string vendor = "cyclonedds";  ///< a name from compiled_vendors()
+    std::string vendor = default_vendor();  ///< a name from compiled_vendors()
     std::int32_t domain_id = 0;         ///< 0..232
     /// Optional vendor XML passed through for what the YAML does not cover: a Fast DDS profiles
     /// file, or a Cyclone DDS configuration file. Checked for well-formedness first.

@@ -35,6 +35,8 @@ public:
     void post_sample_rejected(std::uint32_t change) noexcept;
     void post_liveliness_lost(std::uint32_t change) noexcept;
     void post_liveliness_changed(std::int32_t alive_count, std::uint32_t change) noexcept;
+    /// A take or read dropped samples: `filtered` excluded by the reader's keys, `malformed` undecodable.
+    void post_dropped(std::uint64_t filtered, std::uint64_t malformed) noexcept;
 
     // ---- read by the API (any thread) ----
     EndpointCounters counters() const noexcept;

@@ -17,7 +17,8 @@ enum class MessageKind : std::uint8_t { Observation, Action, Instruction, StopEv
 
 inline constexpr std::size_t message_kind_count = 6;
 
-/// Compile-time facts about each neutral struct: its kind, DDS type name and default topic name.
+/// Compile-time facts about each neutral struct: its kind, DDS type name, default topic name, and
+/// whether it is keyed (on agent_id, its first field).
 template <class T>
 struct message_traits;  // only the six specialisations below exist
 
@@ -27,6 +28,7 @@ struct message_traits<msg::Observation> {
     static constexpr std::string_view type_name = "i2a::Observation";
     static constexpr std::string_view topic = "i2a/observation";
     static constexpr std::string_view short_name = "observation";
+    static constexpr bool keyed = true;
 };
 template <>
 struct message_traits<msg::Action> {
@@ -34,6 +36,7 @@ struct message_traits<msg::Action> {
     static constexpr std::string_view type_name = "i2a::Action";
     static constexpr std::string_view topic = "i2a/action";
     static constexpr std::string_view short_name = "action";
+    static constexpr bool keyed = true;
 };
 template <>
 struct message_traits<msg::Instruction> {
@@ -41,6 +44,7 @@ struct message_traits<msg::Instruction> {
     static constexpr std::string_view type_name = "i2a::Instruction";
     static constexpr std::string_view topic = "i2a/instruction";
     static constexpr std::string_view short_name = "instruction";
+    static constexpr bool keyed = true;
 };
 template <>
 struct message_traits<msg::StopEvent> {
@@ -48,6 +52,7 @@ struct message_traits<msg::StopEvent> {
     static constexpr std::string_view type_name = "i2a::StopEvent";
     static constexpr std::string_view topic = "i2a/stop_event";
     static constexpr std::string_view short_name = "stop_event";
+    static constexpr bool keyed = true;
 };
 template <>
 struct message_traits<msg::ChatMessage> {
@@ -55,6 +60,7 @@ struct message_traits<msg::ChatMessage> {
     static constexpr std::string_view type_name = "i2a::ChatMessage";
     static constexpr std::string_view topic = "i2a/chat";
     static constexpr std::string_view short_name = "chat";
+    static constexpr bool keyed = false;
 };
 template <>
 struct message_traits<msg::AgentStatus> {
@@ -62,6 +68,7 @@ struct message_traits<msg::AgentStatus> {
     static constexpr std::string_view type_name = "i2a::AgentStatus";
     static constexpr std::string_view topic = "i2a/status";
     static constexpr std::string_view short_name = "status";
+    static constexpr bool keyed = true;
 };
 
 /// "observation", "action", ... for a kind.
@@ -70,6 +77,8 @@ std::string_view short_name(MessageKind kind) noexcept;
 std::string_view type_name(MessageKind kind) noexcept;
 /// "i2a/observation", ... for a kind.
 std::string_view default_topic(MessageKind kind) noexcept;
+/// Whether samples of a kind are keyed on agent_id (every kind but Chat).
+bool is_keyed(MessageKind kind) noexcept;
 
 /// An upper bound of the XCDR1 serialised size of a sample (header included). Used for the
 /// per-topic size limit; exact to within alignment padding. Never allocates.

@@ -39,6 +39,13 @@ struct EndpointCounters {
     std::int32_t alive_writers = 0;      ///< reader only: writers currently alive
     std::uint64_t liveliness_changed = 0;  ///< reader only
     std::uint64_t data_available = 0;    ///< reader only: data-available notifications
+    /// Reader only: samples dropped because their key is not in ReaderOptions::keys (never
+    /// deserialised, never returned).
+    std::uint64_t filtered = 0;
+    /// Reader only: samples dropped because their payload did not decode (truncated, garbage, an
+    /// unknown encapsulation or an enumerator out of range). Vendors that check payloads on reception
+    /// drop them before i2a sees them and never count them here.
+    std::uint64_t malformed = 0;
 };
 
 /// Metadata of one received sample.

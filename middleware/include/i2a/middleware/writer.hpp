@@ -26,16 +26,11 @@ public:
     ~Writer() = default;
 
     /// Sends `sample`. Returns TooLarge (sending nothing) when its serialised size bound exceeds
-    /// the profile's max_sample_bytes. Payload vectors and strings are lent to the vendor for the
-    /// duration of the call instead of being copied — hence the non-const reference: the sample
-    /// is unchanged when write returns, but no other thread may use it meanwhile. Thread-safe for
-    /// distinct samples; never throws.
-    WriteResult write(T& sample) noexcept;
-    /// Sends a temporary (same as above).
-    WriteResult write(T&& sample) noexcept { return write(sample); }
-    /// Not available: write lends the sample's buffers, so it needs a sample it may touch. Copy a
-    /// const sample first.
-    WriteResult write(const T& sample) = delete;
+    /// the profile's max_sample_bytes. The vendor serialises straight from the sample's buffers
+    /// (no copy in i2a) and only reads them, so a sample shared with other threads (a
+    /// `shared_ptr<const T>`, a frame a renderer also reads) can be written as it is, even from
+    /// several threads at once. Thread-safe; never throws; allocates nothing in i2a code.
+    WriteResult write(const T& sample) noexcept;
 
     /// Blocks until this writer sees at least `count` matched readers. Across vendors a writer can
     /// count a reader that rejected it: barriers should wait on the reader side (Reader's

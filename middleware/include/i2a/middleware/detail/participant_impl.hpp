@@ -13,4 +13,9 @@ Reader<T> Participant::create_reader(const QosProfile& qos, std::string_view top
     return Reader<T>(backend_, make_spec(message_traits<T>::kind, qos, topic));
 }
 
+template <class T>
+Reader<T> Participant::create_reader(const QosProfile& qos, std::string_view topic, const ReaderOptions& options) {
+    return Reader<T>(backend_, make_spec(message_traits<T>::kind, qos, topic, &options));
+}
+
 }  // namespace i2a::mw

@@ -12,7 +12,7 @@ Writer<T>::Writer(std::shared_ptr<ParticipantBackend> parent, const EndpointSpec
       qos_(spec.qos) {}
 
 template <class T>
-WriteResult Writer<T>::write(T& sample) noexcept {
+WriteResult Writer<T>::write(const T& sample) noexcept {
     WriteResult result;
     result.size_bytes = serialized_size_bound(sample);
     result.limit_bytes = static_cast<std::size_t>(qos_.max_sample_bytes);
