@@ -97,9 +97,16 @@ TEST_F(Cli, EchoPrintsSamplesAsJsonLines) {
     EXPECT_EQ(j.at("planner"), "replay");
 }
 
+// Two echo processes, one per partition, and a writer per partition: each echo prints only its own
+// partition's message. The echo of b proves that writer_b matches and delivers, so that the echo
+// of a not printing b's message means something.
 TEST_F(Cli, EchoHonoursPartitions) {
     const auto vendors = i2a::mw::compiled_vendors();
-    if (vendors.empty()) GTEST_SKIP();
+    if (vendors.empty()) {
+        const char* ci = std::getenv("CI");
+        if (ci != nullptr && std::string(ci) == "true") FAIL() << "CI builds no DDS vendor";
+        GTEST_SKIP() << "no DDS vendor compiled in";
+    }
     const std::string vendor = vendors.front();
     const int domain = domain_for("echo-partition");
     i2a::mw::TransportConfig t;
@@ -112,25 +119,41 @@ TEST_F(Cli, EchoHonoursPartitions) {
     to_a.partitions = {"kitchen/to/a"};
     auto writer_b = p.create_writer<i2a::msg::ChatMessage>(to_b);
     auto writer_a = p.create_writer<i2a::msg::ChatMessage>(to_a);
-    i2a::bench::ChildProcess echo({"/bin/sh", "-c",
-                                   std::string(I2A_CLI) + " echo chat --vendor " + vendor + " --domain " +
-                                       std::to_string(domain) + " --partition 'kitchen/to/a' --count 1 --timeout 30 > " +
-                                       (dir_ / "chat.out").string()});
+    const auto echo = [&](const std::string& partition, const std::string& out) {
+        return std::make_unique<i2a::bench::ChildProcess>(std::vector<std::string>{
+            "/bin/sh", "-c",
+            std::string(I2A_CLI) + " echo chat --vendor " + vendor + " --domain " + std::to_string(domain) +
+                " --partition '" + partition + "' --count 1 --timeout 30 > " + (dir_ / out).string()});
+    };
+    auto echo_a = echo("kitchen/to/a", "a.out");
+    auto echo_b = echo("kitchen/to/b", "b.out");
+    // Each writer matches its own echo and only that one (same vendor: the writer side is exact).
     ASSERT_TRUE(writer_a.wait_for_matched(1, 20s));
+    ASSERT_TRUE(writer_b.wait_for_matched(1, 20s));
     i2a::msg::ChatMessage m;
     m.room = "kitchen";
     m.sender = "hub";
     m.text = "for b only";
     m.recipient = "b";
     ASSERT_TRUE(writer_b.write(m));
+    // Acknowledged by every reader writer_b matched: had the echo of a matched it, it would have
+    // received this before the message for a is even written.
+    ASSERT_TRUE(writer_b.wait_for_acknowledgments(20s));
     m.text = "for a";
     m.recipient = "a";
     ASSERT_TRUE(writer_a.write(m));
-    ASSERT_EQ(echo.wait(30s), std::optional<int>(0));
-    std::ifstream in(dir_ / "chat.out");
-    std::string line;
-    ASSERT_TRUE(std::getline(in, line));
-    EXPECT_EQ(nlohmann::json::parse(line).at("text"), "for a");
+    EXPECT_EQ(writer_a.counters().matched, 1);
+    EXPECT_EQ(writer_b.counters().matched, 1);
+    ASSERT_EQ(echo_b->wait(30s), std::optional<int>(0));
+    ASSERT_EQ(echo_a->wait(30s), std::optional<int>(0));
+    const auto first_line = [&](const std::string& out) {
+        std::ifstream in(dir_ / out);
+        std::string line;
+        std::getline(in, line);
+        return line.empty() ? std::string("(nothing)") : nlohmann::json::parse(line).at("text").get<std::string>();
+    };
+    EXPECT_EQ(first_line("b.out"), "for b only");
+    EXPECT_EQ(first_line("a.out"), "for a");
 }
 
 TEST_F(Cli, PlannerRunsAsItsOwnProcess) {

@@ -8,6 +8,7 @@
 #include "i2a/middleware/backend_registry.hpp"
 #include "i2a/middleware/config.hpp"
 #include "i2a/middleware/status.hpp"
+#include "test_support.hpp"
 
 namespace i2a::mw {
 namespace {
@@ -33,9 +34,26 @@ void expect_error(const std::string& text, int line, std::initializer_list<std::
 class ConfigYaml : public ::testing::Test {
 protected:
     void SetUp() override {
-        if (compiled_vendors().empty()) GTEST_SKIP() << "no DDS backend compiled in";
+        if (compiled_vendors().empty()) I2A_CANNOT_RUN("no DDS backend compiled in");
     }
 };
+
+// The default vendor is one the build has, whichever vendors that is.
+TEST_F(ConfigYaml, TheDefaultVendorIsCompiledIn) {
+    EXPECT_TRUE(has_vendor(TransportConfig{}.vendor)) << TransportConfig{}.vendor;
+    EXPECT_EQ(parse_middleware_config("transport: {domain: 3}\n", "scenario.yaml").transport.vendor,
+              TransportConfig{}.vendor);
+    if (has_vendor("cyclonedds")) {
+        EXPECT_EQ(default_vendor(), "cyclonedds");
+    }
+}
+
+// A CI build that lost a vendor would register fewer tests, and none of them would fail.
+TEST(Build, CiBuildsBothVendors) {
+    if (!test::in_ci()) GTEST_SKIP() << "checked in CI (CI=true) only";
+    EXPECT_TRUE(has_vendor("cyclonedds")) << "the CI build found no Cyclone DDS";
+    EXPECT_TRUE(has_vendor("fastdds")) << "the CI build found no Fast DDS (or no fastddsgen)";
+}
 
 TEST_F(ConfigYaml, EmptyFileGivesTheProjectDefaults) {
     const MiddlewareConfig c = parse_middleware_config("", "scenario.yaml");

@@ -3,7 +3,10 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <chrono>
+#include <functional>
 #include <map>
+#include <optional>
 
 #include "i2a/core/error.hpp"
 #include "i2a/middleware/participant.hpp"
@@ -22,7 +25,7 @@ mw::QosProfile reliable_keep_all() {
 class Conformance : public ::testing::Test {
 protected:
     void SetUp() override {
-        if (!mw::has_vendor(vendor_under_test())) GTEST_SKIP() << "vendor not compiled in: " << vendor_under_test();
+        I2A_REQUIRE_VENDOR(vendor_under_test());
     }
 };
 
@@ -43,14 +46,10 @@ TYPED_TEST(RoundTrip, EveryFieldSurvives) {
     ASSERT_TRUE(reader.wait_for_matched(1, 10s));
     ASSERT_TRUE(writer.wait_for_matched(1, 10s));
 
-    // Writes lend the sample's buffers to the vendor, so only non-const objects are written.
     const TypeParam first = full_sample<TypeParam>(1);
     const TypeParam second = full_sample<TypeParam>(2);
-    TypeParam lent = first;  // write must leave the sample unchanged
-    ASSERT_TRUE(writer.write(lent));
-    expect_same(lent, first);
-    TypeParam lent_second = second;
-    ASSERT_TRUE(writer.write(lent_second));
+    ASSERT_TRUE(writer.write(first));
+    ASSERT_TRUE(writer.write(second));
 
     std::vector<TypeParam> got;
     ASSERT_TRUE(eventually([&] {
@@ -74,8 +73,7 @@ TYPED_TEST(RoundTrip, EmptyFieldsSurvive) {
     ASSERT_TRUE(reader.wait_for_matched(1, 10s));
     ASSERT_TRUE(writer.wait_for_matched(1, 10s));
     const TypeParam empty{};
-    TypeParam lent = empty;
-    ASSERT_TRUE(writer.write(lent));
+    ASSERT_TRUE(writer.write(empty));
     ASSERT_TRUE(reader.wait_for_data(10s));
     TypeParam got = full_sample<TypeParam>(3);  // a full sample must be overwritten, not merged
     ASSERT_TRUE(reader.take_one(got));
@@ -163,10 +161,36 @@ TEST_F(Conformance, ReadLeavesSamplesTakeRemovesThem) {
 
 // ---- transient-local gives a late joiner the instruction in force ----
 
+std::int64_t wall_clock_ns() {
+    return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch())
+        .count();
+}
+
+// Takes what `reader` gets until `done` says enough, checking that each sample was written before
+// `created_ns`, when the reader did not exist yet: only the writer's durable history can have
+// delivered it, not a live write.
+template <class T>
+std::vector<T> take_replayed(mw::Reader<T>& reader, std::int64_t created_ns,
+                             const std::function<bool(const std::vector<T>&)>& done) {
+    std::vector<T> got;
+    T sample;
+    mw::SampleInfo info;
+    EXPECT_TRUE(eventually([&] {
+        while (reader.take_one(sample, &info)) {
+            EXPECT_GT(info.source_timestamp_ns, 0);
+            EXPECT_LT(info.source_timestamp_ns, created_ns) << "a sample was written after the reader existed";
+            got.push_back(sample);
+        }
+        return done(got);
+    }));
+    return got;
+}
+
 TEST_F(Conformance, TransientLocalLateJoinerGetsLastInstruction) {
     mw::Participant pub(test_transport());
     const std::string topic = test_topic("instruction");
     const mw::QosProfile qos = mw::default_qos(mw::MessageKind::Instruction);
+    ASSERT_EQ(qos.durability, mw::Durability::TransientLocal);
     auto writer = pub.create_writer<msg::Instruction>(qos, topic);
     for (std::uint64_t id = 1; id <= 3; ++id) {
         msg::Instruction ins = full_instruction(0);
@@ -175,20 +199,49 @@ TEST_F(Conformance, TransientLocalLateJoinerGetsLastInstruction) {
         ins.text = "instruction " + std::to_string(id);
         ASSERT_TRUE(writer.write(ins));
     }
-    msg::Instruction other = full_instruction(1);
+    const msg::Instruction other = full_instruction(1);
     ASSERT_TRUE(writer.write(other));
 
+    const std::int64_t created = wall_clock_ns();
     mw::Participant late(test_transport());
     auto reader = late.create_reader<msg::Instruction>(qos, topic);
     ASSERT_TRUE(reader.wait_for_matched(1, 10s));
     std::map<std::string, msg::Instruction> got;
-    ASSERT_TRUE(eventually([&] {
-        for (auto& i : reader.take()) got[i.agent_id] = i;
-        return got.size() == 2;
-    }));
+    for (auto& i : take_replayed<msg::Instruction>(reader, created, [](const auto& v) { return v.size() >= 2; })) {
+        got[i.agent_id] = i;
+    }
+    ASSERT_EQ(got.size(), 2u);
     EXPECT_EQ(got["agent_0"].instruction_id, 3u);
     EXPECT_EQ(got["agent_0"].text, "instruction 3");
     expect_same(got["agent_1"], other);
+}
+
+// The same sequence without durability: the late joiner matches and hears a live write, but none
+// of what came before it — what the test above would see if the writer were volatile.
+TEST_F(Conformance, AVolatileLateJoinerGetsOnlyLiveWrites) {
+    mw::Participant pub(test_transport());
+    const std::string topic = test_topic("instruction");
+    mw::QosProfile qos = mw::default_qos(mw::MessageKind::Instruction);
+    qos.durability = mw::Durability::Volatile;
+    auto writer = pub.create_writer<msg::Instruction>(qos, topic);
+    msg::Instruction ins = full_instruction(0);
+    for (std::uint64_t id = 1; id <= 3; ++id) {
+        ins.instruction_id = id;
+        ASSERT_TRUE(writer.write(ins));
+    }
+    mw::Participant late(test_transport());
+    auto reader = late.create_reader<msg::Instruction>(qos, topic);
+    ASSERT_TRUE(reader.wait_for_matched(1, 10s));
+    ASSERT_TRUE(writer.wait_for_matched(1, 10s));
+    ins.instruction_id = 4;
+    ASSERT_TRUE(writer.write(ins));
+    ASSERT_TRUE(writer.wait_for_acknowledgments(10s));
+    std::vector<std::uint64_t> ids;
+    ASSERT_TRUE(eventually([&] {
+        for (auto& i : reader.take()) ids.push_back(i.instruction_id);
+        return !ids.empty();
+    }));
+    EXPECT_EQ(ids, (std::vector<std::uint64_t>{4}));
 }
 
 TEST_F(Conformance, TransientLocalReplaysTheWholeDepth) {
@@ -204,14 +257,16 @@ TEST_F(Conformance, TransientLocalReplaysTheWholeDepth) {
         ins.instruction_id = id;
         ASSERT_TRUE(writer.write(ins));
     }
+    const std::int64_t created = wall_clock_ns();
     mw::Participant late(test_transport());
     auto reader = late.create_reader<msg::Instruction>(qos, topic);
     ASSERT_TRUE(reader.wait_for_matched(1, 10s));
     std::vector<std::uint64_t> ids;
-    ASSERT_TRUE(eventually([&] {
-        for (auto& i : reader.take()) ids.push_back(i.instruction_id);
-        return ids.size() >= 4;
-    }));
+    for (auto& i : take_replayed<msg::Instruction>(reader, created, [](const auto& v) { return v.size() >= 4; })) {
+        ids.push_back(i.instruction_id);
+    }
+    ASSERT_TRUE(writer.wait_for_acknowledgments(10s));
+    for (auto& i : reader.take()) ids.push_back(i.instruction_id);  // nothing beyond the depth
     std::sort(ids.begin(), ids.end());
     EXPECT_EQ(ids, (std::vector<std::uint64_t>{3, 4, 5, 6}));
 }
@@ -250,6 +305,22 @@ TEST_F(Conformance, PartitionsIsolate) {
     EXPECT_EQ(reader_b.counters().matched, 0);
     EXPECT_TRUE(reader_b.take().empty());
     EXPECT_EQ(writer_a.counters().matched, 2);
+
+    // B itself works: a writer of its partition reaches it (and the wildcard reader), not A.
+    auto writer_b = pub.create_writer<msg::ChatMessage>(in_b, topic);
+    ASSERT_TRUE(reader_b.wait_for_matched(1, 10s));
+    ASSERT_TRUE(writer_b.wait_for_matched(2, 10s));
+    ASSERT_TRUE(writer_b.write(full_chat(6)));
+    ASSERT_TRUE(writer_b.wait_for_acknowledgments(10s));
+    std::vector<msg::ChatMessage> got_b;
+    ASSERT_TRUE(eventually([&] {
+        for (auto& m : reader_b.take()) got_b.push_back(m);
+        return !got_b.empty();
+    }));
+    ASSERT_EQ(got_b.size(), 1u);
+    EXPECT_EQ(got_b[0].sequence_number, full_chat(6).sequence_number);
+    EXPECT_TRUE(eventually([&] { return reader_any.take().size() == 1; }));
+    EXPECT_TRUE(reader_a.take().empty());
 }
 
 // ---- deadline misses and lifespan expiry, observed through the API ----
@@ -300,6 +371,16 @@ TEST_F(Conformance, LifespanExpiresUnreadSamples) {
     ASSERT_TRUE(late.wait_for_matched(1, 10s));
     ASSERT_TRUE(durable_writer.wait_for_acknowledgments(10s));
     EXPECT_FALSE(late.wait_for_data(300ms));
+    // The same reader gets what has not expired (taken within the lifespan: on a loaded machine a
+    // try may be late, so it writes again): the silence above was the lifespan's doing.
+    std::optional<msg::ChatMessage> fresh;
+    EXPECT_TRUE(eventually([&] {
+        EXPECT_TRUE(durable_writer.write(full_chat(3)));
+        if (late.wait_for_data(100ms)) fresh = late.take_one();
+        return fresh.has_value();
+    }));
+    ASSERT_TRUE(fresh.has_value());
+    EXPECT_EQ(fresh->sequence_number, full_chat(3).sequence_number);
 }
 
 // ---- status counters ----

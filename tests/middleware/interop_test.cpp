@@ -21,9 +21,8 @@ std::string pair_name(const ::testing::TestParamInfo<Pair>& info) { return info.
 class Interop : public ::testing::TestWithParam<Pair> {
 protected:
     void SetUp() override {
-        if (!mw::has_vendor(GetParam().here) || !mw::has_vendor(GetParam().there)) {
-            GTEST_SKIP() << "needs both " << GetParam().here << " and " << GetParam().there;
-        }
+        I2A_REQUIRE_VENDOR(GetParam().here);
+        I2A_REQUIRE_VENDOR(GetParam().there);
         prefix_ = test_topic("interop");
         transport_ = test_transport(GetParam().here);
         peer_ = std::make_unique<bench::ChildProcess>(std::vector<std::string>{

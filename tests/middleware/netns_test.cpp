@@ -33,17 +33,10 @@ CommandResult run(const std::string& command) {
 class LoopbackOnly : public ::testing::TestWithParam<std::pair<std::string, std::string>> {
 protected:
     void SetUp() override {
-        for (const auto& v : {GetParam().first, GetParam().second}) {
-            if (!mw::has_vendor(v)) GTEST_SKIP() << v << " not compiled in";
-        }
-        // Root may create a network namespace directly; others through a user namespace.
-        for (const char* u : {"unshare -n", "unshare -rn"}) {
-            if (run(std::string(u) + " true 2>/dev/null").status == 0) {
-                unshare_ = u;
-                break;
-            }
-        }
-        if (unshare_.empty()) GTEST_SKIP() << "cannot create a network namespace here (unshare -n / -rn refused)";
+        I2A_REQUIRE_VENDOR(GetParam().first);
+        I2A_REQUIRE_VENDOR(GetParam().second);
+        unshare_ = unshare_command();
+        if (unshare_.empty()) I2A_CANNOT_RUN("cannot create a network namespace here (unshare -n / -rn refused)");
         dir_ = std::filesystem::temp_directory_path() / ("i2a-netns-" + std::to_string(::getpid()));
         std::filesystem::create_directories(dir_);
     }

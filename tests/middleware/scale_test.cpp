@@ -20,15 +20,10 @@ namespace {
 int run_shell(const std::string& command) { return std::system(command.c_str()); }
 
 TEST(Scale, ThirtyTwoParticipantsMeetByUnicastDiscovery) {
-    if (!mw::has_vendor("fastdds") || !mw::has_vendor("cyclonedds")) GTEST_SKIP() << "needs both vendors";
-    std::string unshare;
-    for (const char* u : {"unshare -n", "unshare -rn"}) {
-        if (run_shell(std::string(u) + " true 2>/dev/null") == 0) {
-            unshare = u;
-            break;
-        }
-    }
-    if (unshare.empty()) GTEST_SKIP() << "cannot create a network namespace here";
+    I2A_REQUIRE_VENDOR("fastdds");
+    I2A_REQUIRE_VENDOR("cyclonedds");
+    const std::string unshare = unshare_command();
+    if (unshare.empty()) I2A_CANNOT_RUN("cannot create a network namespace here (unshare -n / -rn refused)");
 
     const auto dir = std::filesystem::temp_directory_path() / ("i2a-scale-" + std::to_string(::getpid()));
     std::filesystem::create_directories(dir);

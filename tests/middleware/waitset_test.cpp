@@ -15,7 +15,7 @@ using Ready = std::vector<std::size_t>;
 class WaitSetTest : public ::testing::Test {
 protected:
     void SetUp() override {
-        if (!mw::has_vendor(vendor_under_test())) GTEST_SKIP() << "vendor not compiled in: " << vendor_under_test();
+        I2A_REQUIRE_VENDOR(vendor_under_test());
     }
 };
 
@@ -56,9 +56,10 @@ TEST_F(WaitSetTest, ReportsExactlyTheReadersThatHaveData) {
     auto obs_out = pub.create_writer<msg::Observation>(keep_all(), test_topic("obs"));
     auto stop_out = pub.create_writer<msg::StopEvent>(keep_all(), test_topic("stop"));
     auto chat_out = pub.create_writer<msg::ChatMessage>(keep_all(), test_topic("chat"));
-    ASSERT_TRUE(obs_in.wait_for_matched(1, 10s));
-    ASSERT_TRUE(stop_in.wait_for_matched(1, 10s));
-    ASSERT_TRUE(chat_in.wait_for_matched(1, 10s));
+    // Both sides of every match: a volatile sample written before the writer saw its reader is lost.
+    ASSERT_TRUE(obs_in.wait_for_matched(1, 10s) && obs_out.wait_for_matched(1, 10s));
+    ASSERT_TRUE(stop_in.wait_for_matched(1, 10s) && stop_out.wait_for_matched(1, 10s));
+    ASSERT_TRUE(chat_in.wait_for_matched(1, 10s) && chat_out.wait_for_matched(1, 10s));
 
     mw::WaitSet set;
     const std::size_t obs_i = set.attach(obs_in);
@@ -128,6 +129,7 @@ TEST_F(WaitSetTest, AReaderDestroyedWhileAttachedIsDropped) {
     auto chat_in = sub.create_reader<msg::ChatMessage>(keep_all(), test_topic("chat"));
     auto chat_out = pub.create_writer<msg::ChatMessage>(keep_all(), test_topic("chat"));
     ASSERT_TRUE(chat_in.wait_for_matched(1, 10s));
+    ASSERT_TRUE(chat_out.wait_for_matched(1, 10s));
     const std::size_t chat_i = set.attach(chat_in);
     {
         auto doomed = sub.create_reader<msg::StopEvent>(keep_all(), test_topic("stop"));
@@ -141,10 +143,7 @@ TEST_F(WaitSetTest, AReaderDestroyedWhileAttachedIsDropped) {
 
 TEST_F(WaitSetTest, ServesReadersOfBothVendorsInOneSet) {
     const auto vendors = mw::compiled_vendors();
-    if (vendors.size() < 2) {
-        if (std::getenv("CI") != nullptr) FAIL() << "CI must build both vendors";
-        GTEST_SKIP() << "needs both vendors";
-    }
+    if (vendors.size() < 2) I2A_CANNOT_RUN("needs both vendors");
     mw::WaitSet set;
     std::vector<mw::Participant> subs, pubs;
     std::vector<mw::Reader<msg::StopEvent>> readers;
@@ -155,6 +154,7 @@ TEST_F(WaitSetTest, ServesReadersOfBothVendorsInOneSet) {
         readers.push_back(subs.back().create_reader<msg::StopEvent>(keep_all(), test_topic("stop_" + v)));
         writers.push_back(pubs.back().create_writer<msg::StopEvent>(keep_all(), test_topic("stop_" + v)));
         ASSERT_TRUE(readers.back().wait_for_matched(1, 10s));
+        ASSERT_TRUE(writers.back().wait_for_matched(1, 10s));  // or the first write may be lost
         set.attach(readers.back());
     }
     for (std::size_t i = 0; i < writers.size(); ++i) {

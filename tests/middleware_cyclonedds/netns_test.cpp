@@ -11,24 +11,16 @@
 #include <string>
 
 #include "i2a/middleware/backend_registry.hpp"
+#include "test_support.hpp"
 
 namespace {
-
-// The unshare invocation that works here: root may create a network namespace directly, others
-// through a user namespace. Empty when neither is allowed.
-std::string unshare_command() {
-    for (const std::string u : {"unshare -n", "unshare -rn"}) {
-        if (std::system((u + " true > /dev/null 2>&1").c_str()) == 0) return u;
-    }
-    return "";
-}
 
 class CycloneLoopbackOnly : public ::testing::Test {
 protected:
     void SetUp() override {
-        if (!i2a::mw::has_vendor("cyclonedds")) GTEST_SKIP() << "cyclonedds not compiled in";
-        unshare_ = unshare_command();
-        if (unshare_.empty()) GTEST_SKIP() << "cannot create a network namespace here (unshare -n / -rn refused)";
+        I2A_REQUIRE_VENDOR("cyclonedds");
+        unshare_ = i2a::test::unshare_command();
+        if (unshare_.empty()) I2A_CANNOT_RUN("cannot create a network namespace here (unshare -n / -rn refused)");
         dir_ = std::filesystem::temp_directory_path() / ("i2a-cyclonedds-netns-" + std::to_string(::getpid()));
         std::filesystem::create_directories(dir_);
     }
