@@ -45,51 +45,85 @@ mw::QosProfile pingpong_qos(std::size_t payload_bytes) {
     return q;
 }
 
-std::vector<std::int64_t> i2a_ping(const mw::TransportConfig& transport, const mw::QosProfile& qos,
-                                   const PingPongOptions& options) {
-    mw::Participant participant(transport);
-    auto writer = participant.create_writer<msg::Observation>(qos, options.ping_topic);
-    auto reader = participant.create_reader<msg::Observation>(qos, options.pong_topic);
+namespace {
 
-    msg::Observation out;
-    out.agent_id = "ping";
-    out.image_encoding = msg::ImageEncoding::Rgb8;
-    out.image_data.assign(options.payload_bytes, 0x5a);
-    msg::Observation in;
+class I2aPinger final : public Pinger {
+public:
+    I2aPinger(const mw::TransportConfig& transport, const mw::QosProfile& qos, const PingPongOptions& options)
+        : transport_(transport),
+          options_(options),
+          participant_(transport),
+          writer_(participant_.create_writer<msg::Observation>(qos, options.ping_topic)),
+          reader_(participant_.create_reader<msg::Observation>(qos, options.pong_topic)) {
+        out_.agent_id = "ping";
+        out_.image_encoding = msg::ImageEncoding::Rgb8;
+        out_.image_data.assign(options.payload_bytes, 0x5a);
+    }
 
-    // Handshake: re-send step 0 until a pong comes back, which proves both readers matched.
-    const auto handshake_deadline = Clock::now() + options.match_timeout;
-    for (;;) {
-        check_write(writer.write(out), options.ping_topic);
-        if (await_step(reader, in, 0, 100ms)) break;
-        if (Clock::now() > handshake_deadline) {
-            throw Error("ping: no pong answered on '" + options.pong_topic + "' within " +
-                        std::to_string(options.match_timeout.count()) + " ms (" + transport.vendor + ", domain " +
-                        std::to_string(transport.domain_id) + ")");
+    void handshake() override {
+        // Re-send step 0 until a pong comes back, which proves both readers matched.
+        const auto handshake_deadline = Clock::now() + options_.match_timeout;
+        for (;;) {
+            check_write(writer_.write(out_), options_.ping_topic);
+            if (await_step(reader_, in_, 0, 100ms)) break;
+            if (Clock::now() > handshake_deadline) {
+                throw Error("ping: no pong answered on '" + options_.pong_topic + "' within " +
+                            std::to_string(options_.match_timeout.count()) + " ms (" + transport_.vendor +
+                            ", domain " + std::to_string(transport_.domain_id) + ")");
+            }
         }
     }
 
+    std::int64_t round_trip() override {
+        ++out_.step;
+        const auto t0 = Clock::now();
+        check_write(writer_.write(out_), options_.ping_topic);
+        if (!await_step(reader_, in_, out_.step, options_.reply_timeout)) {
+            throw Error("ping: pong " + std::to_string(out_.step) + " did not come back within " +
+                        std::to_string(options_.reply_timeout.count()) + " ms");
+        }
+        return std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now() - t0).count();
+    }
+
+    void finish() override {
+        out_.done = true;
+        ++out_.step;
+        out_.image_data.clear();
+        check_write(writer_.write(out_), options_.ping_topic);
+        (void)writer_.wait_for_acknowledgments(2s);
+    }
+
+private:
+    mw::TransportConfig transport_;
+    PingPongOptions options_;
+    mw::Participant participant_;
+    mw::Writer<msg::Observation> writer_;
+    mw::Reader<msg::Observation> reader_;
+    msg::Observation out_;
+    msg::Observation in_;
+};
+
+}  // namespace
+
+std::vector<std::int64_t> run_ping(Pinger& pinger, const PingPongOptions& options) {
+    pinger.handshake();
+    for (int i = 0; i < options.warmup; ++i) (void)pinger.round_trip();
     std::vector<std::int64_t> rtt;
     rtt.reserve(static_cast<std::size_t>(options.count));
-    const int total = options.warmup + options.count;
-    for (int i = 1; i <= total; ++i) {
-        out.step = static_cast<std::uint64_t>(i);
-        const auto t0 = Clock::now();
-        check_write(writer.write(out), options.ping_topic);
-        if (!await_step(reader, in, out.step, options.reply_timeout)) {
-            throw Error("ping: pong " + std::to_string(i) + " did not come back within " +
-                        std::to_string(options.reply_timeout.count()) + " ms");
-        }
-        const auto t1 = Clock::now();
-        if (i > options.warmup) rtt.push_back(std::chrono::duration_cast<std::chrono::nanoseconds>(t1 - t0).count());
-    }
-
-    out.done = true;
-    out.step = static_cast<std::uint64_t>(total + 1);
-    out.image_data.clear();
-    check_write(writer.write(out), options.ping_topic);
-    (void)writer.wait_for_acknowledgments(2s);
+    for (int i = 0; i < options.count; ++i) rtt.push_back(pinger.round_trip());
+    pinger.finish();
     return rtt;
+}
+
+std::unique_ptr<Pinger> make_i2a_pinger(const mw::TransportConfig& transport, const mw::QosProfile& qos,
+                                        const PingPongOptions& options) {
+    return std::make_unique<I2aPinger>(transport, qos, options);
+}
+
+std::vector<std::int64_t> i2a_ping(const mw::TransportConfig& transport, const mw::QosProfile& qos,
+                                   const PingPongOptions& options) {
+    I2aPinger pinger(transport, qos, options);
+    return run_ping(pinger, options);
 }
 
 std::uint64_t i2a_pong(const mw::TransportConfig& transport, const mw::QosProfile& qos,
@@ -112,6 +146,15 @@ std::uint64_t i2a_pong(const mw::TransportConfig& transport, const mw::QosProfil
         }
     }
     return echoed;
+}
+
+double quantile(std::vector<double> values, double q) {
+    if (values.empty()) return 0;
+    std::sort(values.begin(), values.end());
+    const double at = q * static_cast<double>(values.size() - 1);
+    const auto lo = static_cast<std::size_t>(std::floor(at));
+    const std::size_t hi = std::min(lo + 1, values.size() - 1);
+    return values[lo] + (values[hi] - values[lo]) * (at - static_cast<double>(lo));
 }
 
 RttSummary summarize(std::vector<std::int64_t> rtt_ns) {

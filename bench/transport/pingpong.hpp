@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 #include "i2a/middleware/config.hpp"
@@ -10,9 +11,13 @@
 
 namespace i2a::bench {
 
+/// The ping side over i2a (see Pinger). Its writes and round trips throw i2a::Error when a write is
+/// refused (e.g. a payload over the size limit: the message says so).
+std::unique_ptr<Pinger> make_i2a_pinger(const mw::TransportConfig& transport, const mw::QosProfile& qos,
+                                        const PingPongOptions& options);
+
 /// Runs the ping side over i2a; returns `count` round-trip times in nanoseconds.
-/// Throws i2a::Error when no pong answers within the timeouts or a write is refused
-/// (e.g. a payload over the size limit: the message says so).
+/// Throws i2a::Error when no pong answers within the timeouts or a write is refused.
 std::vector<std::int64_t> i2a_ping(const mw::TransportConfig& transport, const mw::QosProfile& qos,
                                    const PingPongOptions& options);
 
@@ -34,5 +39,8 @@ struct RttSummary {
     double max_us = 0;
 };
 RttSummary summarize(std::vector<std::int64_t> rtt_ns);
+
+/// The q-quantile (0 <= q <= 1, linear between neighbours) of `values`; 0 when empty.
+double quantile(std::vector<double> values, double q);
 
 }  // namespace i2a::bench

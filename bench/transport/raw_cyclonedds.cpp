@@ -4,6 +4,7 @@
 #include <dds/dds.h>
 
 #include <chrono>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -87,48 +88,61 @@ private:
     i2a_Observation received_{};
 };
 
+class RawCyclonePinger final : public Pinger {
+public:
+    explicit RawCyclonePinger(const PingPongOptions& options)
+        : options_(options), ep_(options.domain_id, options.ping_topic, options.pong_topic),
+          payload_(options.payload_bytes, 0x5a) {
+        sample_.agent_id = const_cast<char*>("ping");
+        sample_.text_state = const_cast<char*>("");
+        sample_.image_encoding = i2a_IMAGE_ENCODING_RGB8;
+        sample_.image_data._buffer = payload_.data();
+        sample_.image_data._length = sample_.image_data._maximum = static_cast<std::uint32_t>(payload_.size());
+        sample_.image_data._release = false;
+    }
+
+    void handshake() override {
+        // Both directions are matched once one pong has come back.
+        const auto give_up = Clock::now() + options_.match_timeout;
+        for (bool answered = false; !answered;) {
+            if (Clock::now() > give_up) throw Error("raw cyclonedds ping: no pong answered within the match timeout");
+            sample_.step = 0;
+            ep_.write(sample_);
+            answered = ep_.wait_and_take(std::chrono::milliseconds(100)) && ep_.received().step == 0;
+        }
+    }
+
+    std::int64_t round_trip() override {
+        ++sample_.step;
+        const auto start = Clock::now();
+        ep_.write(sample_);
+        for (;;) {
+            if (!ep_.wait_and_take(options_.reply_timeout)) {
+                throw Error("raw cyclonedds ping: no pong for step " + std::to_string(sample_.step));
+            }
+            if (ep_.received().step == sample_.step) break;
+        }
+        return std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now() - start).count();
+    }
+
+    void finish() override {
+        sample_.done = true;
+        ++sample_.step;
+        ep_.write(sample_);
+        ep_.flush(std::chrono::seconds(1));
+    }
+
+private:
+    PingPongOptions options_;
+    Endpoints ep_;
+    std::vector<std::uint8_t> payload_;
+    i2a_Observation sample_{};
+};
+
 }  // namespace
 
-std::vector<std::int64_t> raw_cyclonedds_ping(const PingPongOptions& options) {
-    Endpoints ep(options.domain_id, options.ping_topic, options.pong_topic);
-    std::vector<std::uint8_t> payload(options.payload_bytes, 0x5a);
-    i2a_Observation sample{};
-    sample.agent_id = const_cast<char*>("ping");
-    sample.text_state = const_cast<char*>("");
-    sample.image_encoding = i2a_IMAGE_ENCODING_RGB8;
-    sample.image_data._buffer = payload.data();
-    sample.image_data._length = sample.image_data._maximum = static_cast<std::uint32_t>(payload.size());
-    sample.image_data._release = false;
-
-    // Both directions are matched once one pong has come back.
-    const auto give_up = Clock::now() + options.match_timeout;
-    for (bool answered = false; !answered;) {
-        if (Clock::now() > give_up) throw Error("raw cyclonedds ping: no pong answered within the match timeout");
-        sample.step = 0;
-        ep.write(sample);
-        answered = ep.wait_and_take(std::chrono::milliseconds(100)) && ep.received().step == 0;
-    }
-
-    std::vector<std::int64_t> rtt;
-    rtt.reserve(static_cast<std::size_t>(options.count));
-    for (int i = 0; i < options.warmup + options.count; ++i) {
-        sample.step = static_cast<std::uint64_t>(i) + 1;
-        const auto start = Clock::now();
-        ep.write(sample);
-        for (;;) {
-            if (!ep.wait_and_take(options.reply_timeout)) {
-                throw Error("raw cyclonedds ping: no pong for step " + std::to_string(sample.step));
-            }
-            if (ep.received().step == sample.step) break;
-        }
-        const auto stop = Clock::now();
-        if (i >= options.warmup)
-            rtt.push_back(std::chrono::duration_cast<std::chrono::nanoseconds>(stop - start).count());
-    }
-    sample.done = true;
-    ep.write(sample);
-    ep.flush(std::chrono::seconds(1));
-    return rtt;
+std::unique_ptr<Pinger> make_raw_cyclonedds_pinger(const PingPongOptions& options) {
+    return std::make_unique<RawCyclonePinger>(options);
 }
 
 std::uint64_t raw_cyclonedds_pong(const PingPongOptions& options) {

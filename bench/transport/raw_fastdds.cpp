@@ -138,49 +138,59 @@ bool await_step(Endpoints& e, ::i2a::Observation& in, std::uint64_t step, std::c
     }
 }
 
+class RawFastPinger final : public Pinger {
+public:
+    explicit RawFastPinger(const PingPongOptions& options)
+        : options_(options), e_(options, "i2a-raw-ping", options.ping_topic, options.pong_topic) {
+        out_.agent_id("ping");
+        out_.image_encoding(::i2a::IMAGE_ENCODING_RGB8);
+        out_.image_data(std::vector<std::uint8_t>(options.payload_bytes, 0x5a));
+    }
+
+    void handshake() override {
+        // Re-send step 0 until a pong comes back, which proves both readers matched.
+        const auto handshake_deadline = Clock::now() + options_.match_timeout;
+        for (;;) {
+            e_.write(out_, "ping");
+            if (await_step(e_, in_, 0, 100ms)) break;
+            if (Clock::now() > handshake_deadline) {
+                throw Error("raw fastdds ping: no pong answered on '" + options_.pong_topic + "' within " +
+                            std::to_string(options_.match_timeout.count()) + " ms (domain " +
+                            std::to_string(options_.domain_id) + ")");
+            }
+        }
+    }
+
+    std::int64_t round_trip() override {
+        out_.step(out_.step() + 1);
+        const auto t0 = Clock::now();
+        e_.write(out_, "ping");
+        if (!await_step(e_, in_, out_.step(), options_.reply_timeout)) {
+            throw Error("raw fastdds ping: pong " + std::to_string(out_.step()) + " did not come back within " +
+                        std::to_string(options_.reply_timeout.count()) + " ms");
+        }
+        return std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now() - t0).count();
+    }
+
+    void finish() override {
+        out_.done(true);
+        out_.step(out_.step() + 1);
+        out_.image_data().clear();
+        e_.write(out_, "ping");
+        e_.wait_for_acknowledgments(2s);
+    }
+
+private:
+    PingPongOptions options_;
+    Endpoints e_;
+    ::i2a::Observation out_;
+    ::i2a::Observation in_;
+};
+
 }  // namespace
 
-std::vector<std::int64_t> raw_fastdds_ping(const PingPongOptions& options) {
-    Endpoints e(options, "i2a-raw-ping", options.ping_topic, options.pong_topic);
-    ::i2a::Observation out;
-    out.agent_id("ping");
-    out.image_encoding(::i2a::IMAGE_ENCODING_RGB8);
-    out.image_data(std::vector<std::uint8_t>(options.payload_bytes, 0x5a));
-    ::i2a::Observation in;
-
-    // Handshake: re-send step 0 until a pong comes back, which proves both readers matched.
-    const auto handshake_deadline = Clock::now() + options.match_timeout;
-    for (;;) {
-        e.write(out, "ping");
-        if (await_step(e, in, 0, 100ms)) break;
-        if (Clock::now() > handshake_deadline) {
-            throw Error("raw fastdds ping: no pong answered on '" + options.pong_topic + "' within " +
-                        std::to_string(options.match_timeout.count()) + " ms (domain " +
-                        std::to_string(options.domain_id) + ")");
-        }
-    }
-
-    std::vector<std::int64_t> rtt;
-    rtt.reserve(static_cast<std::size_t>(options.count));
-    const int total = options.warmup + options.count;
-    for (int i = 1; i <= total; ++i) {
-        out.step(static_cast<std::uint64_t>(i));
-        const auto t0 = Clock::now();
-        e.write(out, "ping");
-        if (!await_step(e, in, out.step(), options.reply_timeout)) {
-            throw Error("raw fastdds ping: pong " + std::to_string(i) + " did not come back within " +
-                        std::to_string(options.reply_timeout.count()) + " ms");
-        }
-        const auto t1 = Clock::now();
-        if (i > options.warmup) rtt.push_back(std::chrono::duration_cast<std::chrono::nanoseconds>(t1 - t0).count());
-    }
-
-    out.done(true);
-    out.step(static_cast<std::uint64_t>(total + 1));
-    out.image_data().clear();
-    e.write(out, "ping");
-    e.wait_for_acknowledgments(2s);
-    return rtt;
+std::unique_ptr<Pinger> make_raw_fastdds_pinger(const PingPongOptions& options) {
+    return std::make_unique<RawFastPinger>(options);
 }
 
 std::uint64_t raw_fastdds_pong(const PingPongOptions& options) {

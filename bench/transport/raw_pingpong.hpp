@@ -15,6 +15,7 @@
 #include <chrono>
 #include <cstddef>
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -32,13 +33,32 @@ struct PingPongOptions {
     std::chrono::milliseconds idle_timeout{30000};   ///< pong: exit after this long without a sample
 };
 
-/// Runs the ping side; returns `count` round-trip times in nanoseconds.
-/// Throws i2a::Error when no pong answers within the timeouts.
-std::vector<std::int64_t> raw_fastdds_ping(const PingPongOptions& options);
+/// The ping side of one path (i2a or a raw vendor API), kept up between timed blocks so that the
+/// benchmark can alternate paths every few hundred round trips. Not thread-safe.
+class Pinger {
+public:
+    virtual ~Pinger() = default;
+    /// Re-sends step 0 every 100 ms until a pong answers, which proves both readers matched.
+    /// Throws i2a::Error after options.match_timeout.
+    virtual void handshake() = 0;
+    /// One round trip with the next step; returns its time in nanoseconds. Throws i2a::Error when
+    /// the pong does not come back within options.reply_timeout.
+    virtual std::int64_t round_trip() = 0;
+    /// Sends the done sample (the pong exits on it) and waits for its acknowledgement.
+    virtual void finish() = 0;
+};
+
+/// Handshake, `warmup` untimed and `count` timed round trips, finish: the RTTs in nanoseconds.
+std::vector<std::int64_t> run_ping(Pinger& pinger, const PingPongOptions& options);
+
+/// The raw Fast DDS ping side (DDS-layer API, fastddsgen types, a WaitSet). Throws i2a::Error when
+/// an entity cannot be created.
+std::unique_ptr<Pinger> make_raw_fastdds_pinger(const PingPongOptions& options);
 /// Runs the pong side until ping's done sample or idle_timeout; returns the samples echoed.
 std::uint64_t raw_fastdds_pong(const PingPongOptions& options);
 
-std::vector<std::int64_t> raw_cyclonedds_ping(const PingPongOptions& options);
+/// The raw Cyclone DDS ping side (C API, idlc types, a waitset on a read condition).
+std::unique_ptr<Pinger> make_raw_cyclonedds_pinger(const PingPongOptions& options);
 std::uint64_t raw_cyclonedds_pong(const PingPongOptions& options);
 
 }  // namespace i2a::bench

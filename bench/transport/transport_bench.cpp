@@ -2,14 +2,17 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <memory>
 #include <sstream>
 
 #include "child_process.hpp"
 #include "i2a/core/error.hpp"
 #include "i2a/middleware/backend_registry.hpp"
 #include "pingpong.hpp"
+#include "sched_stats.hpp"
 
 namespace i2a::bench {
 
@@ -17,13 +20,13 @@ namespace {
 
 using namespace std::chrono_literals;
 
-std::vector<std::int64_t> raw_ping([[maybe_unused]] const std::string& vendor,
+std::unique_ptr<Pinger> raw_pinger([[maybe_unused]] const std::string& vendor,
                                    [[maybe_unused]] const PingPongOptions& o) {
 #ifdef I2A_BENCH_RAW_FASTDDS
-    if (vendor == "fastdds") return raw_fastdds_ping(o);
+    if (vendor == "fastdds") return make_raw_fastdds_pinger(o);
 #endif
 #ifdef I2A_BENCH_RAW_CYCLONEDDS
-    if (vendor == "cyclonedds") return raw_cyclonedds_ping(o);
+    if (vendor == "cyclonedds") return make_raw_cyclonedds_pinger(o);
 #endif
     throw Error("no raw reference for vendor '" + vendor + "' in this build");
 }
@@ -42,35 +45,149 @@ std::vector<std::string> pong_argv(const std::string& exe, bool raw, const std::
     return argv;
 }
 
-// One session: a pong child of `pong_vendor`, and the ping here. Returns the RTTs.
-std::vector<std::int64_t> session(const TransportBenchOptions& options, bool raw, const std::string& ping_vendor,
-                                  const std::string& pong_vendor, std::size_t size, int count, int serial) {
+std::string pair_name(const std::string& a, const std::string& b) { return a + "->" + b; }
+
+double median_us(std::vector<std::int64_t> rtt_ns) { return summarize(std::move(rtt_ns)).median_us; }
+
+// One path of a row: its pong process, its pinger here, what it measured.
+struct Path {
+    Path(bool is_raw, PingPongOptions o) : raw(is_raw), name(is_raw ? "raw" : "i2a"), options(std::move(o)) {}
+
+    bool raw;
+    const char* name;
+    PingPongOptions options;
+    std::unique_ptr<ChildProcess> pong;
+    std::unique_ptr<Pinger> pinger;
+    std::vector<std::int64_t> rtt;          // every timed round trip
+    std::vector<double> block_medians_us;   // one per block
+    std::uint64_t round_trips = 0;          // timed and per-block warm-up, while diagnostics count
+    ThreadSched thread;                     // the ping thread, summed over this path's blocks
+    std::uint64_t ping_run_ns = 0;          // this process, over this path's blocks
+    std::uint64_t pong_run_start_ns = 0;    // the pong process, before the first block
+    std::uint64_t pong_run_ns = 0;          // ... and during all blocks (both paths': it idles in the other's)
+
+    void run_block(int warmup, int count) {
+        const ThreadSched before = this_thread_sched();
+        const std::uint64_t self_before = process_run_ns(::getpid());
+        for (int i = 0; i < warmup; ++i) (void)pinger->round_trip();
+        std::vector<std::int64_t> block;
+        block.reserve(static_cast<std::size_t>(count));
+        for (int i = 0; i < count; ++i) block.push_back(pinger->round_trip());
+        const std::uint64_t self_after = process_run_ns(::getpid());
+        const ThreadSched after = this_thread_sched();
+        thread.voluntary_switches += after.voluntary_switches - before.voluntary_switches;
+        thread.involuntary_switches += after.involuntary_switches - before.involuntary_switches;
+        thread.migrations += after.migrations - before.migrations;
+        thread.wait_ns += after.wait_ns - before.wait_ns;
+        ping_run_ns += self_after - self_before;
+        round_trips += static_cast<std::uint64_t>(warmup + count);
+        block_medians_us.push_back(median_us(block));
+        rtt.insert(rtt.end(), block.begin(), block.end());
+    }
+
+    nlohmann::json diagnostics() const {
+        const double n = std::max<double>(1, static_cast<double>(round_trips));
+        return {{"ping_cpu_us_per_rtt", static_cast<double>(ping_run_ns) / 1e3 / n},
+                {"pong_cpu_us_per_rtt", static_cast<double>(pong_run_ns) / 1e3 / n},
+                {"ping_thread_sleeps_per_rtt", static_cast<double>(thread.voluntary_switches) / n},
+                {"ping_thread_preemptions_per_rtt", static_cast<double>(thread.involuntary_switches) / n},
+                {"ping_thread_migrations_per_rtt", static_cast<double>(thread.migrations) / n},
+                {"ping_thread_runqueue_us_per_rtt", static_cast<double>(thread.wait_ns) / 1e3 / n}};
+    }
+};
+
+PingPongOptions path_options(const TransportBenchOptions& options, std::size_t size, const std::string& suffix) {
     PingPongOptions o;
     o.domain_id = options.domain_id;
     o.payload_bytes = size;
-    o.count = count;
     o.warmup = options.warmup;
-    const std::string suffix = "/" + std::to_string(::getpid()) + "/" + std::to_string(serial);
     o.ping_topic += suffix;
     o.pong_topic += suffix;
-
-    ChildProcess pong(pong_argv(options.self_exe, raw, pong_vendor, o));
-    std::vector<std::int64_t> rtt;
-    if (raw) {
-        rtt = raw_ping(ping_vendor, o);
-    } else {
-        mw::TransportConfig t;
-        t.vendor = ping_vendor;
-        t.domain_id = options.domain_id;
-        t.participant_name = "i2a-bench-ping";
-        rtt = i2a_ping(t, pingpong_qos(size), o);
-    }
-    const auto code = pong.wait(10s);
-    if (!code) pong.terminate(1s);
-    return rtt;
+    return o;
 }
 
-std::string pair_name(const std::string& a, const std::string& b) { return a + "->" + b; }
+nlohmann::json run_row(const TransportBenchOptions& options, const std::string& ping_vendor,
+                       const std::string& pong_vendor, std::size_t size, bool with_raw, int serial) {
+    const std::string suffix = "/" + std::to_string(::getpid()) + "/" + std::to_string(serial);
+    std::vector<Path> paths;
+    paths.emplace_back(false, path_options(options, size, suffix + "/i2a"));
+    if (with_raw) paths.emplace_back(true, path_options(options, size, suffix + "/raw"));
+
+    for (Path& p : paths) {
+        p.pong = std::make_unique<ChildProcess>(pong_argv(options.self_exe, p.raw, pong_vendor, p.options));
+    }
+    // i2a first: on Cyclone the raw participant then joins the domain i2a created in this process,
+    // so both paths share its configuration and its receive threads.
+    mw::TransportConfig t;
+    t.vendor = ping_vendor;
+    t.domain_id = options.domain_id;
+    t.participant_name = "i2a-bench-ping";
+    paths[0].pinger = make_i2a_pinger(t, pingpong_qos(size), paths[0].options);
+    if (with_raw) paths[1].pinger = raw_pinger(ping_vendor, paths[1].options);
+    for (Path& p : paths) {
+        try {
+            p.pinger->handshake();
+            for (int i = 0; i < options.warmup; ++i) (void)p.pinger->round_trip();
+        } catch (const Error& e) {
+            throw Error(std::string(p.name) + ": " + e.what());
+        }
+        p.pong_run_start_ns = process_run_ns(p.pong->pid());
+    }
+
+    const int block = std::max(1, options.block);
+    const int blocks = std::max(1, options.count / block);
+    for (int b = 0; b < blocks; ++b) {
+        // i2a, raw, raw, i2a, ...: a linear drift within a pair of blocks cancels over two pairs.
+        for (std::size_t k = 0; k < paths.size(); ++k) {
+            Path& p = paths[b % 2 == 0 ? k : paths.size() - 1 - k];
+            try {
+                p.run_block(options.block_warmup, block);
+            } catch (const Error& e) {
+                throw Error(std::string(p.name) + ": " + e.what());
+            }
+        }
+    }
+    for (Path& p : paths) {
+        p.pong_run_ns = process_run_ns(p.pong->pid()) - p.pong_run_start_ns;
+        p.pinger->finish();
+    }
+    for (Path& p : paths) {
+        if (!p.pong->wait(10s)) p.pong->terminate(1s);
+    }
+
+    const RttSummary a = summarize(paths[0].rtt);
+    nlohmann::json row{{"writer_vendor", ping_vendor}, {"reader_vendor", pong_vendor},
+                       {"size_bytes", size},          {"count", a.count},
+                       {"i2a_median_us", a.median_us}, {"i2a_p99_us", a.p99_us},
+                       {"i2a_mean_us", a.mean_us}};
+    nlohmann::json diagnostics{{"i2a", paths[0].diagnostics()}};
+    if (with_raw) {
+        const RttSummary r = summarize(paths[1].rtt);
+        std::vector<double> ratios;
+        for (std::size_t b = 0; b < paths[0].block_medians_us.size(); ++b) {
+            const double raw_us = paths[1].block_medians_us[b];
+            if (raw_us > 0) ratios.push_back(paths[0].block_medians_us[b] / raw_us);
+        }
+        row["raw_median_us"] = r.median_us;
+        row["raw_p99_us"] = r.p99_us;
+        row["raw_mean_us"] = r.mean_us;
+        row["ratio"] = quantile(ratios, 0.5);
+        row["ratio_q1"] = quantile(ratios, 0.25);
+        row["ratio_q3"] = quantile(ratios, 0.75);
+        row["ratio_iqr"] = quantile(ratios, 0.75) - quantile(ratios, 0.25);
+        row["blocks"] = ratios.size();
+        row["ratio_of_medians"] = r.median_us > 0 ? nlohmann::json(a.median_us / r.median_us) : nlohmann::json(nullptr);
+        diagnostics["raw"] = paths[1].diagnostics();
+    } else {
+        for (const char* key : {"raw_median_us", "raw_p99_us", "raw_mean_us", "ratio", "ratio_q1", "ratio_q3",
+                                "ratio_iqr", "ratio_of_medians"}) {
+            row[key] = nullptr;
+        }
+        row["blocks"] = paths[0].block_medians_us.size();
+    }
+    row["diagnostics"] = diagnostics;
+    return row;
+}
 
 }  // namespace
 
@@ -95,47 +212,16 @@ nlohmann::json run_transport_bench(const TransportBenchOptions& options, std::os
             }
         }
     }
-    const int rounds = std::max(1, options.rounds);
-    const int per_round = std::max(1, options.count / rounds);
-
     nlohmann::json rows = nlohmann::json::array();
     int serial = 0;
     for (const auto& [ping_vendor, pong_vendor] : pairs) {
         const bool raw = has_raw_reference(ping_vendor) && has_raw_reference(pong_vendor);
         for (const std::size_t size : options.sizes) {
-            std::vector<std::int64_t> i2a_rtt;
-            std::vector<std::int64_t> raw_rtt;
-            for (int r = 0; r < rounds; ++r) {
-                // Alternate which side goes first so slow drift on a shared machine cancels out.
-                for (int k = 0; k < 2; ++k) {
-                    const bool do_raw = (k == 0) == (r % 2 == 1);
-                    if (do_raw && !raw) continue;
-                    try {
-                        auto rtt = session(options, do_raw, ping_vendor, pong_vendor, size, per_round, serial++);
-                        auto& into = do_raw ? raw_rtt : i2a_rtt;
-                        into.insert(into.end(), rtt.begin(), rtt.end());
-                    } catch (const Error& e) {
-                        throw Error(std::string(do_raw ? "raw" : "i2a") + " " + pair_name(ping_vendor, pong_vendor) +
-                                    " " + std::to_string(size) + " B: " + e.what());
-                    }
-                }
-            }
-            const RttSummary a = summarize(i2a_rtt);
-            nlohmann::json row{{"writer_vendor", ping_vendor}, {"reader_vendor", pong_vendor},
-                               {"size_bytes", size},          {"count", a.count},
-                               {"i2a_median_us", a.median_us}, {"i2a_p99_us", a.p99_us},
-                               {"i2a_mean_us", a.mean_us}};
-            if (raw) {
-                const RttSummary b = summarize(raw_rtt);
-                row["raw_median_us"] = b.median_us;
-                row["raw_p99_us"] = b.p99_us;
-                row["raw_mean_us"] = b.mean_us;
-                row["ratio"] = b.median_us > 0 ? nlohmann::json(a.median_us / b.median_us) : nlohmann::json(nullptr);
-            } else {
-                row["raw_median_us"] = nullptr;
-                row["raw_p99_us"] = nullptr;
-                row["raw_mean_us"] = nullptr;
-                row["ratio"] = nullptr;
+            nlohmann::json row;
+            try {
+                row = run_row(options, ping_vendor, pong_vendor, size, raw, serial++);
+            } catch (const Error& e) {
+                throw Error(pair_name(ping_vendor, pong_vendor) + " " + std::to_string(size) + " B: " + e.what());
             }
             if (progress) *progress << format_transport_bench({{"rows", {row}}}) << std::flush;
             rows.push_back(std::move(row));
@@ -143,11 +229,13 @@ nlohmann::json run_transport_bench(const TransportBenchOptions& options, std::os
     }
     return {{"rows", rows},
             {"count", options.count},
-            {"rounds", rounds},
+            {"block", options.block},
+            {"block_warmup", options.block_warmup},
             {"warmup", options.warmup},
             {"qos", "reliable, volatile, keep-last 1"},
             {"ping_side", "writer_vendor"},
-            {"rtt", "round trip, microseconds"}};
+            {"rtt", "round trip, microseconds"},
+            {"ratio", "median over block pairs of (i2a block median / raw block median); q1, q3 their quartiles"}};
 }
 
 std::string format_transport_bench(const nlohmann::json& result) {
@@ -158,13 +246,16 @@ std::string format_transport_bench(const nlohmann::json& result) {
         std::snprintf(buf, sizeof buf, format, v.get<double>());
         return std::string(buf);
     };
-    char line[256];
+    char line[320];
     for (const auto& row : result.at("rows")) {
-        std::snprintf(line, sizeof line, "%-24s %7zu B   i2a %8s / %8s us   raw %8s / %8s us   ratio %s\n",
+        std::snprintf(line, sizeof line,
+                      "%-24s %7zu B   i2a %8s / %8s us   raw %8s / %8s us   ratio %s [%s, %s] over %zu blocks\n",
                       pair_name(row.at("writer_vendor"), row.at("reader_vendor")).c_str(),
                       row.at("size_bytes").get<std::size_t>(), num(row.at("i2a_median_us"), "%.1f").c_str(),
                       num(row.at("i2a_p99_us"), "%.1f").c_str(), num(row.at("raw_median_us"), "%.1f").c_str(),
-                      num(row.at("raw_p99_us"), "%.1f").c_str(), num(row.at("ratio"), "%.3f").c_str());
+                      num(row.at("raw_p99_us"), "%.1f").c_str(), num(row.at("ratio"), "%.3f").c_str(),
+                      num(row.at("ratio_q1"), "%.3f").c_str(), num(row.at("ratio_q3"), "%.3f").c_str(),
+                      row.at("blocks").get<std::size_t>());
         out << line;
     }
     return out.str();

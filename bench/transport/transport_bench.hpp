@@ -13,6 +13,12 @@
 
 namespace i2a::bench {
 
+/// How a row is measured: both paths (i2a and the raw vendor API) are up at once — a pong process
+/// each, both pingers in this process — and the ping alternates between them in short blocks
+/// (i2a, raw, raw, i2a, ...), so that whatever drifts on a shared machine (clock frequency, other
+/// load, cache state) hits both paths alike. Each pair of neighbouring blocks gives one ratio of
+/// block medians; a row reports the median of those ratios and their interquartile range, which
+/// says within one run whether a change moved the ratio.
 struct TransportBenchOptions {
     /// The `i2a` executable, started as the pong side: `<exe> pong ...` and `<exe> bench raw-pong ...`.
     std::string self_exe;
@@ -20,17 +26,21 @@ struct TransportBenchOptions {
     std::vector<std::pair<std::string, std::string>> pairs;
     /// 64 B, a 64x64 RGB frame, a 224x224 RGB frame.
     std::vector<std::size_t> sizes{64, 64 * 64 * 3, 224 * 224 * 3};
-    int count = 2000;   ///< timed round trips per row and side, split over `rounds`
-    int warmup = 100;   ///< untimed round trips at the start of each session
-    int rounds = 4;     ///< i2a and raw sessions alternate this many times per row (drift cancels out)
+    int count = 2000;        ///< timed round trips per row and path, in blocks of `block`
+    int block = 100;         ///< timed round trips per block
+    int block_warmup = 5;    ///< untimed round trips at the start of each block, after the switch of path
+    int warmup = 100;        ///< untimed round trips per path before the first block
     std::int32_t domain_id = 91;
 };
 
-/// Runs every row; returns {"rows": [...], "count": ..., "rounds": ..., ...}. Each row has
+/// Runs every row; returns {"rows": [...], "count": ..., "block": ..., ...}. Each row has
 /// writer_vendor (the ping side), reader_vendor (the pong side), size_bytes, i2a_median_us,
-/// i2a_p99_us, raw_median_us, raw_p99_us (null when no raw reference is compiled in for the pair)
-/// and ratio (i2a median / raw median, or null). Progress lines go to `progress` when not null.
-/// Throws i2a::Error when a session fails (the message names the row).
+/// i2a_p99_us, raw_median_us, raw_p99_us (over every timed round trip; null when no raw reference
+/// is compiled in for the pair), ratio (the median over block pairs of i2a block median / raw block
+/// median, or null), ratio_q1, ratio_q3, ratio_iqr, blocks, ratio_of_medians, and per path the
+/// scheduler's view (`diagnostics`: CPU per round trip of each side, and how often the ping thread
+/// slept, was preempted, moved CPU or waited for one). Progress lines go to `progress` when not
+/// null. Throws i2a::Error when a path fails (the message names the row).
 nlohmann::json run_transport_bench(const TransportBenchOptions& options, std::ostream* progress);
 
 /// The rows as an aligned text table.

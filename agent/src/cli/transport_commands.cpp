@@ -171,7 +171,7 @@ int run_echo(const EchoFlags& f) {
 struct BenchTransportFlags {
     bool json = false;
     int count = 2000;
-    int rounds = 4;
+    int block = 100;
     int domain = 91;
     std::vector<std::string> sizes;
     std::vector<std::string> pairs;
@@ -192,7 +192,7 @@ int run_bench_transport(const BenchTransportFlags& f) {
     bench::TransportBenchOptions o;
     o.self_exe = bench::self_executable();
     o.count = f.count;
-    o.rounds = f.rounds;
+    o.block = f.block;
     o.domain_id = f.domain;
     if (!f.sizes.empty()) {
         o.sizes.clear();
@@ -269,8 +269,8 @@ void add_transport_commands(CLI::App& app, CLI::App& bench, Action& action) {
     bt_cmd->add_flag("--json", bt.json, "Print the result as JSON (progress goes to stderr)");
     bt_cmd->add_option("--count", bt.count, "Timed round trips per row and side")->check(CLI::Range(10, 1000000))
         ->capture_default_str();
-    bt_cmd->add_option("--rounds", bt.rounds, "Alternating i2a/raw sessions per row")->check(CLI::Range(1, 100))
-        ->capture_default_str();
+    bt_cmd->add_option("--block", bt.block, "Timed round trips per block (i2a and raw blocks alternate)")
+        ->check(CLI::Range(10, 100000))->capture_default_str();
     bt_cmd->add_option("--domain", bt.domain, "DDS domain id")->check(CLI::Range(0, mw::max_domain_id))
         ->capture_default_str();
     bt_cmd->add_option("--size", bt.sizes, "Payload sizes (default 64, 12288 = 64x64 RGB, 150528 = 224x224 RGB)");
