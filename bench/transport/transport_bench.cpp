@@ -1,5 +1,6 @@
 #include "transport_bench.hpp"
 
+#include <sched.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -63,8 +64,7 @@ struct Path {
     std::uint64_t round_trips = 0;          // timed and per-block warm-up, while diagnostics count
     ThreadSched thread;                     // the ping thread, summed over this path's blocks
     std::uint64_t ping_run_ns = 0;          // this process, over this path's blocks
-    std::uint64_t pong_run_start_ns = 0;    // the pong process, before the first block
-    std::uint64_t pong_run_ns = 0;          // ... and during all blocks (both paths': it idles in the other's)
+    std::uint64_t pong_run_ns = 0;          // the pong processes, during all blocks (both paths': it idles in the other's)
 
     void run_block(int warmup, int count) {
         const ThreadSched before = this_thread_sched();
@@ -106,36 +106,79 @@ PingPongOptions path_options(const TransportBenchOptions& options, std::size_t s
     return o;
 }
 
-nlohmann::json run_row(const TransportBenchOptions& options, const std::string& ping_vendor,
-                       const std::string& pong_vendor, std::size_t size, bool with_raw, int serial) {
-    const std::string suffix = "/" + std::to_string(::getpid()) + "/" + std::to_string(serial);
-    std::vector<Path> paths;
-    paths.emplace_back(false, path_options(options, size, suffix + "/i2a"));
-    if (with_raw) paths.emplace_back(true, path_options(options, size, suffix + "/raw"));
+// The calling thread's CPU set; what threads and processes it starts afterwards inherit.
+class Placement {
+public:
+    explicit Placement(bool pin) {
+        cpu_set_t all;
+        CPU_ZERO(&all);
+        if (!pin || sched_getaffinity(0, sizeof all, &all) != 0 || CPU_COUNT(&all) < 2) return;
+        original_ = all;
+        int found = 0;
+        for (int cpu = 0; cpu < CPU_SETSIZE && found < 2; ++cpu) {
+            if (!CPU_ISSET(cpu, &all)) continue;
+            (found == 0 ? ping_ : pong_) = cpu;
+            ++found;
+        }
+        active_ = true;
+    }
+    ~Placement() {
+        if (active_) (void)sched_setaffinity(0, sizeof original_, &original_);
+    }
+    Placement(const Placement&) = delete;
+    Placement& operator=(const Placement&) = delete;
 
+    void for_pongs() const { set(pong_); }
+    void for_ping() const { set(ping_); }
+    bool active() const noexcept { return active_; }
+    int ping_cpu() const noexcept { return ping_; }
+    int pong_cpu() const noexcept { return pong_; }
+
+private:
+    void set(int cpu) const {
+        if (!active_) return;
+        cpu_set_t one;
+        CPU_ZERO(&one);
+        CPU_SET(cpu, &one);
+        (void)sched_setaffinity(0, sizeof one, &one);
+    }
+
+    bool active_ = false;
+    cpu_set_t original_{};
+    int ping_ = 0;
+    int pong_ = 1;
+};
+
+// One round of a row: fresh pong processes and pingers, `blocks` blocks per path. Appends to `paths`'
+// measurements (which keep their pongs and pingers only for the round).
+void run_round(const TransportBenchOptions& options, const std::string& ping_vendor, const std::string& pong_vendor,
+               std::vector<Path>& paths, int blocks) {
+    const Placement placement(options.pin);
+    placement.for_pongs();  // the children inherit it
     for (Path& p : paths) {
         p.pong = std::make_unique<ChildProcess>(pong_argv(options.self_exe, p.raw, pong_vendor, p.options));
     }
+    placement.for_ping();  // this thread, and every vendor thread the pingers start
     // i2a first: on Cyclone the raw participant then joins the domain i2a created in this process,
     // so both paths share its configuration and its receive threads.
     mw::TransportConfig t;
     t.vendor = ping_vendor;
     t.domain_id = options.domain_id;
     t.participant_name = "i2a-bench-ping";
-    paths[0].pinger = make_i2a_pinger(t, pingpong_qos(size), paths[0].options);
-    if (with_raw) paths[1].pinger = raw_pinger(ping_vendor, paths[1].options);
-    for (Path& p : paths) {
+    paths[0].pinger = make_i2a_pinger(t, pingpong_qos(paths[0].options.payload_bytes), paths[0].options);
+    if (paths.size() > 1) paths[1].pinger = raw_pinger(ping_vendor, paths[1].options);
+    std::vector<std::uint64_t> pong_start(paths.size());
+    for (std::size_t i = 0; i < paths.size(); ++i) {
+        Path& p = paths[i];
         try {
             p.pinger->handshake();
-            for (int i = 0; i < options.warmup; ++i) (void)p.pinger->round_trip();
+            for (int k = 0; k < options.warmup; ++k) (void)p.pinger->round_trip();
         } catch (const Error& e) {
             throw Error(std::string(p.name) + ": " + e.what());
         }
-        p.pong_run_start_ns = process_run_ns(p.pong->pid());
+        pong_start[i] = process_run_ns(p.pong->pid());
     }
-
     const int block = std::max(1, options.block);
-    const int blocks = std::max(1, options.count / block);
     for (int b = 0; b < blocks; ++b) {
         // i2a, raw, raw, i2a, ...: a linear drift within a pair of blocks cancels over two pairs.
         for (std::size_t k = 0; k < paths.size(); ++k) {
@@ -147,12 +190,43 @@ nlohmann::json run_row(const TransportBenchOptions& options, const std::string& 
             }
         }
     }
-    for (Path& p : paths) {
-        p.pong_run_ns = process_run_ns(p.pong->pid()) - p.pong_run_start_ns;
+    for (std::size_t i = 0; i < paths.size(); ++i) {
+        Path& p = paths[i];
+        p.pong_run_ns += process_run_ns(p.pong->pid()) - pong_start[i];
         p.pinger->finish();
+        p.pinger.reset();
     }
     for (Path& p : paths) {
         if (!p.pong->wait(10s)) p.pong->terminate(1s);
+        p.pong.reset();
+    }
+}
+
+// The ratios of neighbouring blocks' medians, i2a over raw, from block `from` on.
+std::vector<double> block_ratios(const std::vector<Path>& paths, std::size_t from) {
+    std::vector<double> ratios;
+    for (std::size_t b = from; b < paths[0].block_medians_us.size(); ++b) {
+        const double raw_us = paths[1].block_medians_us[b];
+        if (raw_us > 0) ratios.push_back(paths[0].block_medians_us[b] / raw_us);
+    }
+    return ratios;
+}
+
+nlohmann::json run_row(const TransportBenchOptions& options, const std::string& ping_vendor,
+                       const std::string& pong_vendor, std::size_t size, bool with_raw, int serial) {
+    const int rounds = std::max(1, options.rounds);
+    const int blocks = std::max(1, options.count / (std::max(1, options.block) * rounds));
+    std::vector<Path> paths;
+    paths.emplace_back(false, PingPongOptions{});
+    if (with_raw) paths.emplace_back(true, PingPongOptions{});
+    std::vector<double> round_ratios;
+    for (int r = 0; r < rounds; ++r) {
+        // Topics of their own per round, so that nothing of an earlier round's processes is heard.
+        const std::string suffix = "/" + std::to_string(::getpid()) + "/" + std::to_string(serial) + "/" + std::to_string(r);
+        for (Path& p : paths) p.options = path_options(options, size, suffix + "/" + p.name);
+        const std::size_t first_block = paths[0].block_medians_us.size();
+        run_round(options, ping_vendor, pong_vendor, paths, blocks);
+        if (with_raw) round_ratios.push_back(quantile(block_ratios(paths, first_block), 0.5));
     }
 
     const RttSummary a = summarize(paths[0].rtt);
@@ -162,21 +236,18 @@ nlohmann::json run_row(const TransportBenchOptions& options, const std::string& 
                        {"i2a_mean_us", a.mean_us}};
     nlohmann::json diagnostics{{"i2a", paths[0].diagnostics()}};
     if (with_raw) {
-        const RttSummary r = summarize(paths[1].rtt);
-        std::vector<double> ratios;
-        for (std::size_t b = 0; b < paths[0].block_medians_us.size(); ++b) {
-            const double raw_us = paths[1].block_medians_us[b];
-            if (raw_us > 0) ratios.push_back(paths[0].block_medians_us[b] / raw_us);
-        }
-        row["raw_median_us"] = r.median_us;
-        row["raw_p99_us"] = r.p99_us;
-        row["raw_mean_us"] = r.mean_us;
+        const RttSummary raw = summarize(paths[1].rtt);
+        const std::vector<double> ratios = block_ratios(paths, 0);
+        row["raw_median_us"] = raw.median_us;
+        row["raw_p99_us"] = raw.p99_us;
+        row["raw_mean_us"] = raw.mean_us;
         row["ratio"] = quantile(ratios, 0.5);
         row["ratio_q1"] = quantile(ratios, 0.25);
         row["ratio_q3"] = quantile(ratios, 0.75);
         row["ratio_iqr"] = quantile(ratios, 0.75) - quantile(ratios, 0.25);
         row["blocks"] = ratios.size();
-        row["ratio_of_medians"] = r.median_us > 0 ? nlohmann::json(a.median_us / r.median_us) : nlohmann::json(nullptr);
+        row["round_ratios"] = round_ratios;
+        row["ratio_of_medians"] = raw.median_us > 0 ? nlohmann::json(a.median_us / raw.median_us) : nlohmann::json(nullptr);
         diagnostics["raw"] = paths[1].diagnostics();
     } else {
         for (const char* key : {"raw_median_us", "raw_p99_us", "raw_mean_us", "ratio", "ratio_q1", "ratio_q3",
@@ -184,6 +255,7 @@ nlohmann::json run_row(const TransportBenchOptions& options, const std::string& 
             row[key] = nullptr;
         }
         row["blocks"] = paths[0].block_medians_us.size();
+        row["round_ratios"] = nlohmann::json::array();
     }
     row["diagnostics"] = diagnostics;
     return row;
@@ -231,12 +303,30 @@ nlohmann::json run_transport_bench(const TransportBenchOptions& options, std::os
             {"count", options.count},
             {"block", options.block},
             {"block_warmup", options.block_warmup},
+            {"rounds", options.rounds},
+            {"pinned", options.pin ? "ping process on one CPU, both pong processes on another" : "no"},
             {"warmup", options.warmup},
             {"qos", "reliable, volatile, keep-last 1"},
             {"ping_side", "writer_vendor"},
             {"rtt", "round trip, microseconds"},
             {"ratio", "median over block pairs of (i2a block median / raw block median); q1, q3 their quartiles"}};
 }
+
+namespace {
+
+// ", rounds 0.98 1.01 0.99" from a row's per-round ratios (empty without them).
+std::string rounds_text(const nlohmann::json& row) {
+    if (!row.contains("round_ratios") || row.at("round_ratios").empty()) return "";
+    std::string out = ", rounds";
+    char buf[16];
+    for (const auto& r : row.at("round_ratios")) {
+        std::snprintf(buf, sizeof buf, " %.3f", r.get<double>());
+        out += buf;
+    }
+    return out;
+}
+
+}  // namespace
 
 std::string format_transport_bench(const nlohmann::json& result) {
     std::ostringstream out;
@@ -249,13 +339,13 @@ std::string format_transport_bench(const nlohmann::json& result) {
     char line[320];
     for (const auto& row : result.at("rows")) {
         std::snprintf(line, sizeof line,
-                      "%-24s %7zu B   i2a %8s / %8s us   raw %8s / %8s us   ratio %s [%s, %s] over %zu blocks\n",
+                      "%-24s %7zu B   i2a %8s / %8s us   raw %8s / %8s us   ratio %s [%s, %s] over %zu blocks%s\n",
                       pair_name(row.at("writer_vendor"), row.at("reader_vendor")).c_str(),
                       row.at("size_bytes").get<std::size_t>(), num(row.at("i2a_median_us"), "%.1f").c_str(),
                       num(row.at("i2a_p99_us"), "%.1f").c_str(), num(row.at("raw_median_us"), "%.1f").c_str(),
                       num(row.at("raw_p99_us"), "%.1f").c_str(), num(row.at("ratio"), "%.3f").c_str(),
                       num(row.at("ratio_q1"), "%.3f").c_str(), num(row.at("ratio_q3"), "%.3f").c_str(),
-                      row.at("blocks").get<std::size_t>());
+                      row.at("blocks").get<std::size_t>(), rounds_text(row).c_str());
         out << line;
     }
     return out.str();
