@@ -190,11 +190,11 @@ void run_round(const TransportBenchOptions& options, const std::string& ping_ven
             }
         }
     }
-    for (std::size_t i = 0; i < paths.size(); ++i) {
-        Path& p = paths[i];
-        p.pong_run_ns += process_run_ns(p.pong->pid()) - pong_start[i];
-        p.pinger->finish();
-        p.pinger.reset();
+    for (std::size_t i = 0; i < paths.size(); ++i) paths[i].pong_run_ns += process_run_ns(paths[i].pong->pid()) - pong_start[i];
+    // Last made, first gone: the raw Cyclone participant lives in the domain i2a's made.
+    for (std::size_t i = paths.size(); i-- > 0;) {
+        paths[i].pinger->finish();
+        paths[i].pinger.reset();
     }
     for (Path& p : paths) {
         if (!p.pong->wait(10s)) p.pong->terminate(1s);
