@@ -31,8 +31,13 @@ void build_member(Member& m) {
     }
     m.participant = std::make_unique<mw::Participant>(cfg.transport);
     using mw::MessageKind;
-    m.observations.emplace(m.participant->create_reader<msg::Observation>(cfg.qos.for_topic(MessageKind::Observation)));
-    m.instructions.emplace(m.participant->create_reader<msg::Instruction>(cfg.qos.for_topic(MessageKind::Instruction)));
+    // This agent's samples only: the others' observations are dropped by key before decoding.
+    mw::ReaderOptions mine;
+    mine.keys = {cfg.id};
+    m.observations.emplace(m.participant->create_reader<msg::Observation>(
+        cfg.qos.for_topic(MessageKind::Observation), mw::message_traits<msg::Observation>::topic, mine));
+    m.instructions.emplace(m.participant->create_reader<msg::Instruction>(
+        cfg.qos.for_topic(MessageKind::Instruction), mw::message_traits<msg::Instruction>::topic, mine));
     m.actions.emplace(m.participant->create_writer<msg::Action>(cfg.qos.for_topic(MessageKind::Action)));
     m.stops.emplace(m.participant->create_writer<msg::StopEvent>(cfg.qos.for_topic(MessageKind::StopEvent)));
     m.status.emplace(m.participant->create_writer<msg::AgentStatus>(cfg.qos.for_topic(MessageKind::Status)));

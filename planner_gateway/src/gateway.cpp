@@ -175,10 +175,17 @@ Gateway::Gateway(mw::Participant& participant, const mw::QosSet& qos, std::vecto
     }
 
     using mw::MessageKind;
-    m.observations.emplace(participant.create_reader<msg::Observation>(qos.for_topic(MessageKind::Observation)));
-    m.stops.emplace(participant.create_reader<msg::StopEvent>(qos.for_topic(MessageKind::StopEvent)));
+    // Only the served agents' samples are deserialised: other agents' observations (images) on the
+    // same topics are dropped by key before decoding.
+    mw::ReaderOptions served_only;
+    served_only.keys.assign(ids.begin(), ids.end());
+    m.observations.emplace(participant.create_reader<msg::Observation>(
+        qos.for_topic(MessageKind::Observation), mw::message_traits<msg::Observation>::topic, served_only));
+    m.stops.emplace(participant.create_reader<msg::StopEvent>(qos.for_topic(MessageKind::StopEvent),
+                                                              mw::message_traits<msg::StopEvent>::topic, served_only));
     if (m.options.watch_actions) {
-        m.actions.emplace(participant.create_reader<msg::Action>(qos.for_topic(MessageKind::Action)));
+        m.actions.emplace(participant.create_reader<msg::Action>(qos.for_topic(MessageKind::Action),
+                                                                 mw::message_traits<msg::Action>::topic, served_only));
     }
     m.instructions.emplace(participant.create_writer<msg::Instruction>(qos.for_topic(MessageKind::Instruction)));
     m.observation_index = m.waitset.attach(*m.observations);
@@ -223,14 +230,10 @@ Gateway::Gateway(mw::Participant& participant, const mw::QosSet& qos, std::vecto
         Impl::Served* self = s.get();
         s->engine = std::make_unique<PlannerEngine>(
             std::move(a.planner), std::move(e),
-            [impl](const msg::Instruction& i) {
-                msg::Instruction lent = i;
-                return static_cast<bool>(impl->instructions->write(lent));
-            },
+            [impl](const msg::Instruction& i) { return static_cast<bool>(impl->instructions->write(i)); },
             [self](const msg::ChatMessage& c) {
                 const auto it = self->chat_out.find(c.recipient);
-                msg::ChatMessage lent = c;
-                return it != self->chat_out.end() && static_cast<bool>(it->second.write(lent));
+                return it != self->chat_out.end() && static_cast<bool>(it->second.write(c));
             });
         m.by_id.emplace(s->id, s.get());
         m.served.push_back(std::move(s));
@@ -265,7 +268,7 @@ std::vector<std::string> Gateway::agents() const {
 
 GatewayMetrics Gateway::metrics(const std::string& agent) const {
     GatewayMetrics out = impl_->at(agent).engine->metrics();
-    out.observations_ignored += impl_->foreign.load(std::memory_order_relaxed);
+    out.observations_ignored += impl_->foreign.load(std::memory_order_relaxed) + impl_->observations->counters().filtered;
     return out;
 }
 
@@ -273,6 +276,11 @@ const PlannerEngine& Gateway::engine(const std::string& agent) const { return *i
 
 const ChatRoutes& Gateway::routes(const std::string& agent) const { return impl_->at(agent).routes; }
 
-std::uint64_t Gateway::foreign_samples() const noexcept { return impl_->foreign.load(std::memory_order_relaxed); }
+std::uint64_t Gateway::foreign_samples() const noexcept {
+    std::uint64_t n = impl_->foreign.load(std::memory_order_relaxed);
+    n += impl_->observations->counters().filtered + impl_->stops->counters().filtered;
+    if (impl_->actions) n += impl_->actions->counters().filtered;
+    return n;
+}
 
 }  // namespace i2a::planner

@@ -85,7 +85,8 @@ public:
     GatewayMetrics metrics(const std::string& agent = {}) const;
     const PlannerEngine& engine(const std::string& agent = {}) const;
     const ChatRoutes& routes(const std::string& agent = {}) const;
-    /// Samples the waiting thread took that belong to no served agent (dropped).
+    /// Samples that belong to no served agent: dropped by the readers' key filter before decoding,
+    /// or (none expected) taken and then dropped by the waiting thread.
     std::uint64_t foreign_samples() const noexcept;
 
 private:
