@@ -42,7 +42,7 @@ namespace {
 
 struct Track {
     std::uint64_t id = 0;
-    bool have = false;       // an instruction id has been seen since reset
+    bool have = false;       // an instruction id has been seen (resets keep it)
     bool completed = false;  // its stop head fired
 };
 
@@ -257,7 +257,8 @@ void Controller::reset(std::size_t agent) noexcept {
     const auto& reset_hid = model_->impl().reset_hid;
     std::copy(reset_hid.begin(), reset_hid.end(), Workspace::at(w.hid_prev, agent, hp.deter));
     w.hid_stale[agent] = 1;
-    w.track[agent] = Track{};
+    // w.track is kept: a reset starts an episode, not an instruction. The planner answers a completed instruction
+    // with a new id; until then, the completed one must not condition the new episode.
 }
 
 void Controller::reset_all() noexcept {

@@ -290,6 +290,43 @@ TEST(Reset, StartsANewEpisode) {
     EXPECT_TRUE(same(r[0], f));
 }
 
+// An episode reset does not bring a completed instruction back into force: the same still-active setpoint (same id)
+// conditions nothing after reset() (exactly like no instruction on a fresh controller), until a new id arrives. An
+// instruction not yet completed stays in force across a reset.
+TEST(Reset, KeepsACompletedInstructionCompleted) {
+    const HyperParams hp = sizes("tiny");
+    const auto fires = tiny_model(hp, 3, 500.0f);  // the stop head fires whenever an instruction is in force
+    Controller c(fires, deterministic());
+    const auto obs = observations(hp.obs_dim, 4, 12);
+    const Setpoint first = instruction(1, hp.embed_dim, 10), second = instruction(2, hp.embed_dim, 11);
+    const StepResult r0 = c.step(view(obs[0]), first);
+    ASSERT_TRUE(r0.instruction_in_force);
+    ASSERT_TRUE(r0.stopped);
+
+    c.reset(0);
+    Controller fresh(fires, deterministic());  // a new episode with no instruction in force
+    const StepResult r1 = c.step(view(obs[1]), first);
+    EXPECT_FALSE(r1.instruction_in_force) << "a completed instruction came back into force after reset()";
+    EXPECT_FALSE(r1.stopped);
+    EXPECT_EQ(r1.instruction_id, 0u);
+    EXPECT_TRUE(same(r1, fresh.step(view(obs[1]), Setpoint{})));
+    EXPECT_EQ(std::memcmp(c.deter_state(0), fresh.deter_state(0), hp.deter * 4), 0);
+
+    c.reset_all();
+    EXPECT_FALSE(c.step(view(obs[2]), first).instruction_in_force) << "reset_all() too";
+    const StepResult r3 = c.step(view(obs[3]), second);
+    EXPECT_TRUE(r3.instruction_in_force) << "a new id is in force after the reset";
+    EXPECT_EQ(r3.instruction_id, 2u);
+
+    // Never completed (the stop head cannot reach the threshold): in force before and after the reset.
+    Controller open(tiny_model(hp), deterministic(1.0f));
+    EXPECT_TRUE(open.step(view(obs[0]), first).instruction_in_force);
+    open.reset(0);
+    const StepResult r4 = open.step(view(obs[1]), first);
+    EXPECT_TRUE(r4.instruction_in_force);
+    EXPECT_EQ(r4.instruction_id, 1u);
+}
+
 TEST(Refusals, BadInputIsRefusedAndStateKept) {
     const HyperParams hp = sizes("tiny");
     const auto model = tiny_model(hp);

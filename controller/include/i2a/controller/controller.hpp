@@ -102,8 +102,10 @@ class Controller {
     [[nodiscard]] StepStatus step_batch(const Observation* observations, const Setpoint* setpoints, StepResult* results,
                                         std::size_t count) noexcept;
 
-    /// Starts a new episode for one agent: h, z, previous action and previous embedding are zeroed and the
-    /// instruction bookkeeping is cleared. Its sampling stream continues. Allocation-free.
+    /// Starts a new episode for one agent: h, z, previous action and previous embedding are zeroed. The instruction
+    /// bookkeeping is kept: an instruction whose stop head has fired stays completed, so the same id conditions
+    /// nothing after the reset either (a new id is needed); one still in force stays in force. Its sampling stream
+    /// continues. Allocation-free.
     void reset(std::size_t agent) noexcept;
     /// Resets every agent.
     void reset_all() noexcept;
