@@ -37,8 +37,9 @@ ControllerConfig parse(const yaml::Node& root, const std::filesystem::path& base
     c.expect_keys({"preset", "sizes", "observation", "actions", "weights", "init_seed", "precision", "temperature",
                    "stop_threshold", "strict", "greedy", "latent_mode", "noop_action", "value", "seed", "simd"});
     ControllerConfig cfg;
+    std::string base_preset = cfg.preset;  // the preset the sizes start from (also with `sizes` overrides)
     if (c["preset"].defined()) {
-        cfg.preset = c["preset"].as_string();
+        cfg.preset = base_preset = c["preset"].as_string();
         try {
             cfg.hparams = hparams_preset(cfg.preset);
         } catch (const ConfigError& e) {
@@ -75,7 +76,7 @@ ControllerConfig parse(const yaml::Node& root, const std::filesystem::path& base
         hp.image_width = as_size(img["width"], 1024);
         hp.image_height = as_size(img["height"], 1024);
         hp.image_channels = as_size(img["channels"], 4);
-        hp.cnn_depth = img["depth"].defined() ? as_size(img["depth"], 256) : 16;
+        hp.cnn_depth = img["depth"].defined() ? as_size(img["depth"], 256) : preset_cnn_depth(base_preset);
     }
     const auto act = c["actions"];
     if (!act.defined()) c.fail("missing 'actions' (discrete and/or continuous)");

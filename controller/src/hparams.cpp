@@ -1,4 +1,4 @@
-// Model sizes: presets from DreamerV3's table, and the checks every other part relies on.
+// Model sizes: presets from DreamerV3's and the paper's tables, and the checks every other part relies on.
 #include "i2a/controller/hparams.hpp"
 
 #include <tuple>
@@ -67,18 +67,43 @@ void HyperParams::validate() const {
             "must be in [1, " + std::to_string(Setpoint::kCapacity) + "]");
 }
 
-std::vector<std::string> preset_names() { return {"tiny", "size1m", "size12m", "size25m", "size50m"}; }
+namespace {
 
-HyperParams hparams_preset(std::string_view name) {
-    if (name == "tiny") return sized(64, 32, 4);
-    if (name == "size1m") return sized(512, 64, 4);
-    if (name == "size12m") return sized(2048, 256, 16);
-    if (name == "size25m") return sized(3072, 384, 24);
-    if (name == "size50m") return sized(4096, 512, 32);
+struct Preset {
+    const char* name;
+    int deter, hidden, classes, depth;  // units = hidden in every row
+};
+
+// DreamerV3's size table (deter, hidden, classes, the encoders' depth and units), extended to 800M by the paper's
+// model-scale table; tiny is this project's own, for tests and demos.
+constexpr Preset kPresets[] = {{"tiny", 64, 32, 4, 4},          {"size1m", 512, 64, 4, 4},
+                               {"size12m", 2048, 256, 16, 16},  {"size25m", 3072, 384, 24, 24},
+                               {"size50m", 4096, 512, 32, 32},  {"size200m", 8192, 1024, 64, 64},
+                               {"size800m", 24576, 3072, 192, 192}};
+
+const Preset& preset(std::string_view name) {
+    for (const Preset& p : kPresets) {
+        if (name == p.name) return p;
+    }
     std::string list;
     for (const auto& p : preset_names()) list += (list.empty() ? "" : ", ") + p;
     throw ConfigError("", 0, "preset", "unknown preset '" + std::string(name) + "' (known: " + list + ")");
 }
+
+}  // namespace
+
+std::vector<std::string> preset_names() {
+    std::vector<std::string> out;
+    for (const Preset& p : kPresets) out.emplace_back(p.name);
+    return out;
+}
+
+HyperParams hparams_preset(std::string_view name) {
+    const Preset& p = preset(name);
+    return sized(p.deter, p.hidden, p.classes);
+}
+
+int preset_cnn_depth(std::string_view name) { return preset(name).depth; }
 
 bool operator==(const HyperParams& a, const HyperParams& b) noexcept {
     auto tie = [](const HyperParams& h) {

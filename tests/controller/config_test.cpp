@@ -72,6 +72,24 @@ controller:
     EXPECT_EQ(model->hparams(), cfg.hparams);
 }
 
+// An image without `depth` gets the preset's encoder depth (the paper's table: 32 for size50m, 64 for size200m), also
+// when `sizes` overrides some of the preset's sizes.
+TEST(ControllerConfig, ImageDepthDefaultsToThePresets) {
+    const std::string rest = "  observation: {dim: 8, image: {width: 32, height: 32, channels: 3}}\n"
+                             "  actions: {discrete: 4}\n";
+    for (const auto& [preset, depth] : {std::pair{"size50m", 32}, std::pair{"size200m", 64},
+                                        std::pair{"size800m", 192}, std::pair{"tiny", 4}}) {
+        const auto cfg = parse_controller_config("controller:\n  preset: " + std::string(preset) + "\n" + rest, "s.yaml");
+        EXPECT_EQ(cfg.hparams.cnn_depth, depth) << preset;
+        EXPECT_EQ(cfg.hparams.cnn_depth, preset_cnn_depth(preset));
+    }
+    EXPECT_EQ(parse_controller_config("controller:\n" + rest, "s.yaml").hparams.cnn_depth, 4) << "tiny by default";
+    const auto custom =
+        parse_controller_config("controller:\n  preset: size200m\n  sizes: {deter: 4096}\n" + rest, "s.yaml");
+    EXPECT_EQ(custom.preset, "custom");
+    EXPECT_EQ(custom.hparams.cnn_depth, 64);
+}
+
 TEST(ControllerConfig, Errors) {
     const std::string env = "  observation: {dim: 8}\n  actions: {discrete: 4}\n";
     EXPECT_TRUE(config_error("other: 1\n", "controller", 0, "missing section"));

@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 
@@ -417,6 +418,31 @@ TEST(Sizes, PresetsAndValidation) {
     EXPECT_EQ(hparams_preset("size50m").deter, 4096);
     EXPECT_EQ(hparams_preset("size25m").classes, 24);
     EXPECT_EQ(hparams_preset("size1m").hidden, 64);
+    // The paper's model-scale table: deter / hidden / classes / depth / units.
+    struct Row {
+        const char* name;
+        int deter, hidden, classes, depth, units;
+    };
+    for (const Row& r : {Row{"size50m", 4096, 512, 32, 32, 512}, Row{"size200m", 8192, 1024, 64, 64, 1024},
+                         Row{"size800m", 24576, 3072, 192, 192, 3072}}) {
+        const HyperParams p = hparams_preset(r.name);
+        EXPECT_EQ(p.deter, r.deter) << r.name;
+        EXPECT_EQ(p.hidden, r.hidden) << r.name;
+        EXPECT_EQ(p.classes, r.classes) << r.name;
+        EXPECT_EQ(p.units, r.units) << r.name;
+        EXPECT_EQ(preset_cnn_depth(r.name), r.depth) << r.name;
+        HyperParams with_image = sizes(r.name, 64, 18, 0);
+        with_image.image_width = with_image.image_height = 64;
+        with_image.image_channels = 3;
+        with_image.cnn_depth = preset_cnn_depth(r.name);
+        EXPECT_NO_THROW(with_image.validate()) << r.name;
+        EXPECT_NO_THROW((void)tensor_specs(with_image)) << r.name;
+    }
+    const auto names = preset_names();
+    for (const char* n : {"tiny", "size1m", "size12m", "size25m", "size50m", "size200m", "size800m"}) {
+        EXPECT_NE(std::find(names.begin(), names.end(), n), names.end()) << n;
+    }
+    EXPECT_THROW((void)preset_cnn_depth("size7m"), ConfigError);
     try {
         (void)hparams_preset("size7m");
         ADD_FAILURE();

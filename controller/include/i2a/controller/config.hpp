@@ -1,9 +1,9 @@
 // i2a::controller — the `controller:` section of a YAML configuration.
 //
 //   controller:
-//     preset: size12m            # tiny | size1m | size12m | size25m | size50m (default tiny)
+//     preset: size12m            # tiny | size1m | size12m | size25m | size50m | size200m | size800m (default tiny)
 //     sizes: {deter: 2048, hidden: 256, units: 256, classes: 16}   # optional overrides of the preset
-//     observation: {dim: 64, image: {width: 64, height: 64, channels: 3, depth: 32}}
+//     observation: {dim: 64, image: {width: 64, height: 64, channels: 3, depth: 32}}   # depth: default the preset's
 //     actions: {discrete: 18, continuous: 0}
 //     weights: model.safetensors # relative to the YAML file; omitted: seeded random initialisation
 //     init_seed: 7               # seed of the random initialisation when no weights file is given

@@ -1,6 +1,7 @@
 // i2a::controller — model dimensions, kept apart from the weights.
 //
-// The sizes follow DreamerV3's model table; the environment fixes the observation and action sizes.
+// The sizes follow DreamerV3's model table and the paper's model-scale table (size200m, size800m); the environment
+// fixes the observation and action sizes.
 #pragma once
 
 #include <cstdint>
@@ -59,12 +60,17 @@ struct HyperParams {
     void validate() const;
 };
 
-/// Names of the built-in presets: tiny, size1m, size12m, size25m, size50m.
+/// Names of the built-in presets: tiny, size1m, size12m, size25m, size50m, size200m, size800m.
 std::vector<std::string> preset_names();
 
 /// The model sizes of a preset (environment fields left at 0). Throws i2a::ConfigError listing the
 /// presets when `name` is unknown.
 HyperParams hparams_preset(std::string_view name);
+
+/// The image encoder depth of a preset (channels of its first conv block; DreamerV3's and the paper's tables, e.g. 32
+/// for size50m, 64 for size200m, 192 for size800m): the `cnn_depth` an image observation gets when its
+/// configuration sets none. Throws i2a::ConfigError listing the presets when `name` is unknown.
+int preset_cnn_depth(std::string_view name);
 
 /// True when every field of `a` equals that of `b`.
 bool operator==(const HyperParams& a, const HyperParams& b) noexcept;
