@@ -6,7 +6,9 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <ctime>
+#include <fstream>
 #include <memory>
 #include <ostream>
 #include <random>
@@ -43,19 +45,6 @@ double median(std::vector<double> v) {
     return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 
-bool has_avx512(const char* extra) {
-#if defined(I2A_BENCH_AVX512) && defined(__x86_64__)
-    __builtin_cpu_init();
-    const bool base = __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("fma");
-    if (!base) return false;
-    if (extra == nullptr) return true;
-    return std::string(extra) == "bf16" ? __builtin_cpu_supports("avx512bf16") : __builtin_cpu_supports("avx512vnni");
-#else
-    (void)extra;
-    return false;
-#endif
-}
-
 // A measurement in wall-clock and thread-CPU terms (medians of kRepeats).
 struct Rate {
     double wall = 0.0;
@@ -75,12 +64,16 @@ Rate measure_rate(double amount, Run run) {
     return {median(wall), median(cpu)};
 }
 
-// Triad bandwidth in GB/s over three arrays totalling `bytes` (at least 48 KiB).
-Rate triad_gbps(std::size_t bytes) {
+// Triad bandwidth in GB/s over three arrays totalling `bytes` (at least 48 KiB), with the widest loads `path` has.
+Rate triad_gbps(std::size_t bytes, ctl::SimdPath path) {
     detail::TriadFn fn = detail::triad_portable;
-#if defined(I2A_BENCH_AVX512)
-    if (has_avx512(nullptr)) fn = detail::triad_avx512;
+#if defined(I2A_BENCH_AVX2)
+    if (path == ctl::SimdPath::avx2) fn = detail::triad_avx2;
 #endif
+#if defined(I2A_BENCH_AVX512)
+    if (path == ctl::SimdPath::avx512) fn = detail::triad_avx512;
+#endif
+    (void)path;
     const std::size_t n = std::max<std::size_t>(4096, bytes / 12 / 16 * 16);
     struct Free {
         void operator()(float* p) const { std::free(p); }
@@ -104,23 +97,78 @@ Rate peak_gops(detail::PeakFn fn) {
     return measure_rate(ops, [&] { (void)fn(kIters); });
 }
 
+// The single-core peaks of the arithmetic one path's kernels use, measured when a row first needs them.
 struct Peaks {
     Rate fp32, bf16, int8;
-    std::string fp32_kind = "portable", bf16_kind = "fp32-fma", int8_kind = "fp32-fma";
+    std::string fp32_kind, bf16_kind, int8_kind;
 };
 
-Peaks measure_peaks() {
+Peaks measure_peaks(ctl::SimdPath path) {
     Peaks p;
-    p.fp32 = peak_gops(detail::fma_peak_portable);
+    switch (path) {
+        case ctl::SimdPath::avx512:
 #if defined(I2A_BENCH_AVX512)
-    if (has_avx512(nullptr)) p.fp32 = peak_gops(detail::fma_peak_avx512), p.fp32_kind = "avx512-fma";
+            p.fp32 = peak_gops(detail::fma_peak_avx512), p.fp32_kind = "avx512-fma";
+            // The bf16 and int8 kernels of the AVX-512 path need AVX512_BF16 and AVX512_VNNI (the model refused them
+            // otherwise); their peaks are measured only where they run.
+            p.bf16 = p.int8 = p.fp32, p.bf16_kind = p.int8_kind = p.fp32_kind;
+            if (ctl::simd_path_available(path, ctl::Precision::bf16)) {
+                p.bf16 = peak_gops(detail::bf16_peak_avx512), p.bf16_kind = "avx512-bf16-dot";
+            }
+            if (ctl::simd_path_available(path, ctl::Precision::int8)) {
+                p.int8 = peak_gops(detail::vnni_peak_avx512), p.int8_kind = "avx512-vnni-dot";
+            }
+            return p;
+#else
+            break;
 #endif
-    p.bf16 = p.int8 = p.fp32;
-#if defined(I2A_BENCH_AVX512)
-    if (has_avx512("bf16")) p.bf16 = peak_gops(detail::bf16_peak_avx512), p.bf16_kind = "avx512-bf16-dot";
-    if (has_avx512("vnni")) p.int8 = peak_gops(detail::vnni_peak_avx512), p.int8_kind = "avx512-vnni-dot";
+        case ctl::SimdPath::avx2:
+#if defined(I2A_BENCH_AVX2)
+            // bf16 weights are widened to fp32 and multiplied by FMA: the FMA peak is theirs too.
+            p.fp32 = p.bf16 = peak_gops(detail::fma_peak_avx2);
+            p.fp32_kind = "avx2-fma", p.bf16_kind = "avx2-fma (bf16 widened)";
+            p.int8 = peak_gops(detail::int8_peak_avx2), p.int8_kind = "avx2-maddubs";
+            return p;
+#else
+            break;
 #endif
+        case ctl::SimdPath::portable:
+        case ctl::SimdPath::automatic:
+            break;
+    }
+    p.fp32 = p.bf16 = p.int8 = peak_gops(detail::fma_peak_portable);
+    p.fp32_kind = p.bf16_kind = p.int8_kind = "portable-scalar-fma";
     return p;
+}
+
+// Each path's peaks, measured once per run.
+class PeakCache {
+  public:
+    const Peaks& at(ctl::SimdPath path) {
+        auto& slot = peaks_[static_cast<int>(path)];
+        if (!slot.measured) slot = {true, measure_peaks(path)};
+        return slot.peaks;
+    }
+
+  private:
+    struct Slot {
+        bool measured = false;
+        Peaks peaks;
+    };
+    Slot peaks_[4];
+};
+
+// The processor's model name (Linux: /proc/cpuinfo), "unknown" elsewhere.
+std::string cpu_model() {
+    std::ifstream in("/proc/cpuinfo");
+    std::string line;
+    while (std::getline(in, line)) {
+        if (line.rfind("model name", 0) == 0) {
+            const auto colon = line.find(':');
+            if (colon != std::string::npos) return line.substr(line.find_first_not_of(" \t", colon + 1));
+        }
+    }
+    return "unknown";
 }
 
 // The reference the kernels are measured against: the step's matrix-vector products (every layer a step
@@ -167,6 +215,15 @@ nlohmann::json eigen_gemv_baseline(const std::string& preset, const ctl::HyperPa
             {"cpu_ms_per_step", median(cpu)}};
 }
 
+// Every preset but size800m, whose fp32 weights alone take several GB (it runs when asked for by name).
+std::vector<std::string> default_presets() {
+    std::vector<std::string> out;
+    for (const auto& p : ctl::preset_names()) {
+        if (p != "size800m") out.push_back(p);
+    }
+    return out;
+}
+
 ctl::HyperParams bench_sizes(const std::string& preset) {
     ctl::HyperParams hp = ctl::hparams_preset(preset);
     hp.obs_dim = kObsDim;
@@ -210,7 +267,7 @@ Timing time_steps(ctl::Controller& c, const std::vector<ctl::Observation>& obs, 
 
 nlohmann::json run_controller_bench(const ControllerBenchOptions& options, std::ostream* progress) {
     const std::vector<std::string> presets =
-        options.presets.empty() ? std::vector<std::string>{"tiny", "size1m", "size12m", "size25m", "size50m"} : options.presets;
+        options.presets.empty() ? default_presets() : options.presets;
     const std::vector<std::string> precisions =
         options.precisions.empty() ? std::vector<std::string>{"fp32", "bf16", "int8"} : options.precisions;
     const std::vector<int> batches = options.batches.empty() ? std::vector<int>{1, 8} : options.batches;
@@ -220,14 +277,30 @@ nlohmann::json run_controller_bench(const ControllerBenchOptions& options, std::
         if (b < 1 || b > 64) throw Error("bench controller: batch " + std::to_string(b) + " is outside [1, 64]");
     }
     if (!(options.seconds_per_row > 0.0)) throw Error("bench controller: seconds per row must be positive");
+    const ctl::SimdPath requested = options.simd.empty() ? ctl::SimdPath::automatic : ctl::parse_simd_path(options.simd);
+    // Every precision's path first (I2A_SIMD or the option naming one this machine cannot run fails here, not after
+    // minutes of rows).
+    std::vector<ctl::SimdPath> paths;
+    for (const auto& p : precisions) paths.push_back(ctl::resolve_simd_path(requested, ctl::parse_precision(p)));
+    const bool one_path = std::all_of(paths.begin(), paths.end(), [&](ctl::SimdPath p) { return p == paths[0]; });
 
-    const Peaks peaks = measure_peaks();
+    PeakCache peak_cache;
+    const Peaks& peaks = peak_cache.at(paths[0]);
     nlohmann::json result;
+    const char* env = std::getenv("I2A_SIMD");
+    result["simd"] = one_path ? ctl::to_string(paths[0]) : "mixed (see rows)";
+    result["simd_requested"] = requested != ctl::SimdPath::automatic ? ctl::to_string(requested)
+                               : env != nullptr && *env != '\0' ? std::string("I2A_SIMD=") + env
+                                                                 : std::string("auto");
+    result["cpu_model"] = cpu_model();
+    result["cpu_flags"] = ctl::cpu_simd_flags();
     result["peak_gflops"] = peaks.fp32.wall;
     result["peak_gflops_cpu"] = peaks.fp32.cpu;
     result["peak_kind"] = peaks.fp32_kind;
     result["peak_gflops_bf16_dot"] = peaks.bf16.wall;
+    result["peak_kind_bf16"] = peaks.bf16_kind;
     result["peak_gops_int8_dot"] = peaks.int8.wall;
+    result["peak_kind_int8"] = peaks.int8_kind;
     result["threads"] = 1;
     result["observation_dim"] = kObsDim;
     result["discrete_actions"] = kActions;
@@ -235,7 +308,8 @@ nlohmann::json run_controller_bench(const ControllerBenchOptions& options, std::
     result["bound_note"] =
         "bound_ms = max(weight_bytes / bandwidth, flops / peak); the bandwidth is a STREAM triad over a working set "
         "of weight_bytes, measured just before the row; the peak is that of the arithmetic the kernel uses "
-        "(fp32 FMA, bf16 dot product or int8 dot product). ms_per_step, bandwidth and peaks are wall-clock; the *_cpu "
+        "on the row's SIMD path (fp32 FMA, bf16 dot product or int8 dot product on avx512; FMA for fp32 and widened "
+        "bf16 and VPMADDUBSW/VPMADDWD for int8 on avx2; scalar FMA on portable). ms_per_step, bandwidth and peaks are wall-clock; the *_cpu "
         "fields are the same measured in this thread's CPU time (they differ when the machine is shared).";
     result["rows"] = nlohmann::json::array();
     double largest_ws = 0.0;
@@ -256,18 +330,20 @@ nlohmann::json run_controller_bench(const ControllerBenchOptions& options, std::
         for (const auto& precision_name : precisions) {
             ctl::ModelOptions mo;
             mo.precision = ctl::parse_precision(precision_name);
+            mo.simd = requested;
             const auto model = ctl::Model::create(hp, weights, mo);
             const std::size_t bytes = model->step_weight_bytes(false);
-            const Rate bw = triad_gbps(bytes);
+            const Rate bw = triad_gbps(bytes, model->simd_path());
             if (static_cast<double>(bytes) >= largest_ws) {
                 largest_ws = static_cast<double>(bytes);
                 result["bandwidth_gbps"] = bw.wall;
                 result["bandwidth_gbps_cpu"] = bw.cpu;
                 result["bandwidth_working_set_bytes"] = bytes;
             }
-            const Rate peak = mo.precision == ctl::Precision::fp32   ? peaks.fp32
-                              : mo.precision == ctl::Precision::bf16 ? peaks.bf16
-                                                                     : peaks.int8;
+            const Peaks& row_peaks = peak_cache.at(model->simd_path());
+            const bool fp32 = mo.precision == ctl::Precision::fp32, bf16 = mo.precision == ctl::Precision::bf16;
+            const Rate peak = fp32 ? row_peaks.fp32 : bf16 ? row_peaks.bf16 : row_peaks.int8;
+            const std::string& peak_kind = fp32 ? row_peaks.fp32_kind : bf16 ? row_peaks.bf16_kind : row_peaks.int8_kind;
             for (int batch : batches) {
                 ctl::ControllerOptions co;
                 co.seed = options.seed;
@@ -299,6 +375,7 @@ nlohmann::json run_controller_bench(const ControllerBenchOptions& options, std::
                 nlohmann::json row = {{"preset", preset},
                                       {"precision", precision_name},
                                       {"batch", batch},
+                                      {"simd", ctl::to_string(model->simd_path())},
                                       {"kernel", model->kernel_name()},
                                       {"ms_per_step", t.ms_per_step},
                                       {"cpu_ms_per_step", t.cpu_ms_per_step},
@@ -307,6 +384,7 @@ nlohmann::json run_controller_bench(const ControllerBenchOptions& options, std::
                                       {"flops", flops},
                                       {"bandwidth_gbps", bw.wall},
                                       {"peak_gflops", peak.wall},
+                                      {"peak_kind", peak_kind},
                                       {"bound_ms", bound_ms},
                                       {"ratio_to_bound", t.ms_per_step / bound_ms},
                                       {"bandwidth_gbps_cpu", bw.cpu},
@@ -325,21 +403,29 @@ nlohmann::json run_controller_bench(const ControllerBenchOptions& options, std::
 std::string format_controller_bench(const nlohmann::json& result) {
     std::ostringstream out;
     char line[256];
+    if (result.contains("simd")) {
+        std::string flags;
+        for (const auto& f : result.value("cpu_flags", nlohmann::json::array())) flags += " " + f.get<std::string>();
+        out << "simd " << result.value("simd", "") << " (requested: " << result.value("simd_requested", "") << "); cpu "
+            << result.value("cpu_model", "") << "; flags:" << flags << "\n";
+    }
     if (result.contains("bandwidth_gbps")) {
-        std::snprintf(
-            line, sizeof line,
-            "bandwidth %.1f GB/s (triad, %.1f MB), fp32 FMA peak %.1f GFLOP/s, bf16 dot %.1f, int8 dot %.1f GOP/s\n",
-            result.value("bandwidth_gbps", 0.0), result.value("bandwidth_working_set_bytes", 0.0) / 1e6,
-            result.value("peak_gflops", 0.0), result.value("peak_gflops_bf16_dot", 0.0),
-            result.value("peak_gops_int8_dot", 0.0));
+        std::snprintf(line, sizeof line,
+                      "bandwidth %.1f GB/s (triad, %.1f MB), peaks: fp32 %.1f GFLOP/s (%s), bf16 %.1f (%s), int8 %.1f "
+                      "GOP/s (%s)\n",
+                      result.value("bandwidth_gbps", 0.0), result.value("bandwidth_working_set_bytes", 0.0) / 1e6,
+                      result.value("peak_gflops", 0.0), result.value("peak_kind", "").c_str(),
+                      result.value("peak_gflops_bf16_dot", 0.0), result.value("peak_kind_bf16", "").c_str(),
+                      result.value("peak_gops_int8_dot", 0.0), result.value("peak_kind_int8", "").c_str());
         out << line;
-        std::snprintf(line, sizeof line, "%-8s %-5s %5s %9s %9s %8s %8s %7s %8s %6s %9s %6s\n", "preset", "prec",
-                      "batch", "ms/step", "steps/s", "MB", "MFLOP", "GB/s", "bound", "ratio", "cpu ms", "cpu r");
+        std::snprintf(line, sizeof line, "%-8s %-5s %-8s %5s %9s %9s %8s %8s %7s %8s %6s %9s %6s\n", "preset", "prec",
+                      "simd", "batch", "ms/step", "steps/s", "MB", "MFLOP", "GB/s", "bound", "ratio", "cpu ms", "cpu r");
         out << line;
     }
     for (const auto& r : result.value("rows", nlohmann::json::array())) {
-        std::snprintf(line, sizeof line, "%-8s %-5s %5d %9.4f %9.0f %8.2f %8.2f %7.1f %8.4f %6.2f %9.4f %6.2f\n",
-                      r.value("preset", "").c_str(), r.value("precision", "").c_str(), r.value("batch", 0),
+        std::snprintf(line, sizeof line, "%-8s %-5s %-8s %5d %9.4f %9.0f %8.2f %8.2f %7.1f %8.4f %6.2f %9.4f %6.2f\n",
+                      r.value("preset", "").c_str(), r.value("precision", "").c_str(), r.value("simd", "").c_str(),
+                      r.value("batch", 0),
                       r.value("ms_per_step", 0.0), r.value("steps_per_s", 0.0), r.value("weight_bytes", 0.0) / 1e6,
                       r.value("flops", 0.0) / 1e6, r.value("bandwidth_gbps", 0.0), r.value("bound_ms", 0.0),
                       r.value("ratio_to_bound", 0.0), r.value("cpu_ms_per_step", 0.0),

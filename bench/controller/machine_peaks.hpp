@@ -14,6 +14,13 @@ using PeakFn = double (*)(long iters);
 void triad_portable(float* a, const float* b, const float* c, std::size_t n, int reps);
 double fma_peak_portable(long iters);
 
+#if defined(I2A_BENCH_AVX2)
+void triad_avx2(float* a, const float* b, const float* c, std::size_t n, int reps);
+double fma_peak_avx2(long iters);
+/// VPSIGNB + VPMADDUBSW + VPMADDWD + VPADDD chains, the int8 kernel's inner step (32 multiply-adds each).
+double int8_peak_avx2(long iters);
+#endif
+
 #if defined(I2A_BENCH_AVX512)
 void triad_avx512(float* a, const float* b, const float* c, std::size_t n, int reps);
 double fma_peak_avx512(long iters);

@@ -10,7 +10,9 @@ int main(int argc, char** argv) {
         i2a::bench::ControllerBenchOptions options;
         bool json = false;
         app.add_flag("--json", json, "print the result as JSON");
-        app.add_option("--preset", options.presets, "tiny, size1m, size12m, size25m or size50m (default: all)");
+        app.add_option("--preset", options.presets,
+                       "tiny, size1m, size12m, size25m, size50m, size200m or size800m (default: all but size800m)");
+        app.add_option("--simd", options.simd, "auto, portable, avx2 or avx512 (default: I2A_SIMD, else the fastest)");
         app.add_option("--precision", options.precisions, "fp32, bf16 or int8 (default: all)");
         app.add_option("--batch", options.batches, "agents stepped together (default: 1 and 8)");
         app.add_option("--seconds", options.seconds_per_row, "timing per row")->check(CLI::PositiveNumber);

@@ -97,7 +97,14 @@ ControllerConfig parse(const yaml::Node& root, const std::filesystem::path& base
     if (c["precision"].defined()) {
         cfg.model.precision = static_cast<Precision>(c["precision"].as_choice({"fp32", "bf16", "int8"}));
     }
-    if (c["simd"].defined()) cfg.model.allow_simd = c["simd"].as_bool();
+    if (const auto n = c["simd"]; n.defined()) {
+        // The same names and order as SimdPath; a path this machine cannot run is refused here, at its line.
+        cfg.model.simd = static_cast<SimdPath>(n.as_choice({"auto", "portable", "avx2", "avx512"}));
+        if (std::string why; !simd_path_available(cfg.model.simd, cfg.model.precision, &why)) {
+            n.fail(std::string("the ") + to_string(cfg.model.simd) + " path cannot run " +
+                   to_string(cfg.model.precision) + " weights here: " + why);
+        }
+    }
     ControllerOptions& o = cfg.options;
     if (const auto t = c["temperature"]; t.defined()) {
         o.temperature = static_cast<float>(t.as_double());

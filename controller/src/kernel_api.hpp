@@ -1,8 +1,8 @@
 // Matrix-vector kernels behind plain-C interfaces.
 //
-// The AVX-512 kernels live in their own translation units compiled with the matching -m flags; they include
-// nothing but this header and <immintrin.h>, and share no inline function with the rest of the library, so
-// no AVX-512 instruction can leak into code that runs on a processor without it.
+// The AVX2 and AVX-512 kernels live in their own translation units compiled with the matching -m flags; they
+// include nothing but this header and <immintrin.h>, and share no inline function with the rest of the library,
+// so no AVX2 or AVX-512 instruction can leak into code that runs on a processor without it.
 //
 // Packed layout (all precisions): the rows of W are grouped in panels of 16 (the last one zero-padded). A
 // panel is `ksteps` vectors of 64 bytes; vector k holds, for each of the 16 rows, the weights of input
@@ -26,6 +26,20 @@ constexpr int kInt8Block = 32;
 
 /// Activation scales per batch item: one per int8 block of `ksteps` words.
 constexpr int int8_blocks(int ksteps) { return (ksteps + kInt8Block - 1) / kInt8Block; }
+
+/// Int8 block j of an input of `cols` columns in `ksteps` words: columns [c0, c1) and bytes [c0, e1) of the words
+/// (bytes [c1, e1) are padding and encode zero).
+struct Int8Span {
+    int c0, c1, e1;
+};
+constexpr Int8Span int8_span(int j, int cols, int ksteps) {
+    const int c0 = j * kInt8Block * 4;
+    const int e1 = c0 + kInt8Block * 4 < ksteps * 4 ? c0 + kInt8Block * 4 : ksteps * 4;
+    return {c0, e1 < cols ? e1 : cols, e1};
+}
+
+/// The symmetric activation scale of a block whose largest magnitude is `amax` (1 for an all-zero block).
+constexpr float int8_scale(float amax) { return amax > 0.0f ? amax / 127.0f : 1.0f; }
 
 /// A packed matrix as the kernels see it.
 struct MatView {
@@ -89,6 +103,20 @@ GatherSig gather_f32_portable;
 GatherSig gather_bf16_portable;
 GatherSig gather_int8_portable;
 
+#if defined(I2A_HAVE_AVX2)
+MatmulSig matmul_f32_avx2;
+MatmulSig matmul_bf16_avx2;
+MatmulSig matmul_int8_avx2;
+PrepareSig prepare_bf16_avx2;
+PrepareSig prepare_int8_avx2;
+GatherSig gather_f32_avx2;
+GatherSig gather_bf16_avx2;
+GatherSig gather_int8_avx2;
+void norm_silu_avx2(float* y, std::size_t ys, int rows, int n, const float* scale, float eps);
+void gru_avx2(const float* gates, const float* h, float* out, int n);
+void softmax_mix_avx2(float* x, int groups, int classes, float unimix);
+void symlog_avx2(const float* in, float* out, int n);
+#endif
 #if defined(I2A_HAVE_AVX512_F32)
 MatmulSig matmul_f32_avx512;
 GatherSig gather_f32_avx512;

@@ -73,7 +73,7 @@ inline float quantise_full_block(const float* src, std::uint8_t* dst) {
         vmax = _mm512_max_ps(vmax, _mm512_abs_ps(v[i]));
     }
     const float amax = _mm512_reduce_max_ps(vmax);
-    const float scale = amax > 0.0f ? amax / 127.0f : 1.0f;
+    const float scale = int8_scale(amax);
     const __m512 inv = _mm512_set1_ps(1.0f / scale);
     const __m128i offset = _mm_set1_epi8(static_cast<char>(0x80));
     for (int i = 0; i < 8; ++i) {
@@ -142,10 +142,7 @@ void prepare_int8_avx512(const float* in, std::size_t in_stride, int cols, int b
         const float* src = in + b * in_stride;
         auto* dst = reinterpret_cast<std::uint8_t*>(x + b * xs);
         for (int j = 0; j < nblocks; ++j) {
-            // Block j covers columns [c0, c1) and bytes [c0, e1) of the words (padding bytes encode zero).
-            const int c0 = j * kInt8Block * 4;
-            const int e1 = c0 + kInt8Block * 4 < ksteps * 4 ? c0 + kInt8Block * 4 : ksteps * 4;
-            const int c1 = e1 < cols ? e1 : cols;
+            const auto [c0, c1, e1] = int8_span(j, cols, ksteps);
             if (c1 - c0 == 128 && e1 == c1) {
                 xscale[b * nblocks + j] = quantise_full_block(src + c0, dst + c0);
                 continue;
@@ -157,7 +154,7 @@ void prepare_int8_avx512(const float* in, std::size_t in_stride, int cols, int b
                 vmax = _mm512_max_ps(vmax, _mm512_abs_ps(_mm512_maskz_loadu_ps(m, src + c)));
             }
             const float amax = _mm512_reduce_max_ps(vmax);
-            const float scale = amax > 0.0f ? amax / 127.0f : 1.0f;
+            const float scale = int8_scale(amax);
             const __m512 inv = _mm512_set1_ps(1.0f / scale);
             xscale[b * nblocks + j] = scale;
             for (int c = c0; c < e1; c += 16) {

@@ -1,4 +1,4 @@
-// Weight packing, the portable kernels and the run-time choice between them and the AVX-512 ones.
+// Weight packing, the portable kernels and the run-time choice between them and the AVX2 and AVX-512 ones.
 #include "kernels.hpp"
 
 #include <algorithm>
@@ -6,30 +6,6 @@
 #include <cstring>
 
 namespace i2a::controller::detail {
-
-const CpuKernels& cpu_kernels() noexcept {
-    static const CpuKernels k = [] {
-        CpuKernels c;
-#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
-        __builtin_cpu_init();
-        const bool base = __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512bw") &&
-                          __builtin_cpu_supports("avx512dq") && __builtin_cpu_supports("avx512vl") &&
-                          __builtin_cpu_supports("fma");
-#if defined(I2A_HAVE_AVX512_F32)
-        c.f32 = base;
-#endif
-#if defined(I2A_HAVE_AVX512_BF16)
-        c.bf16 = base && __builtin_cpu_supports("avx512bf16");
-#endif
-#if defined(I2A_HAVE_AVX512_INT8)
-        c.int8 = base && __builtin_cpu_supports("avx512vnni");
-#endif
-        (void)base;
-#endif
-        return c;
-    }();
-    return k;
-}
 
 std::uint16_t to_bf16(float f) noexcept {
     std::uint32_t bits;
@@ -160,12 +136,10 @@ void prepare_int8_portable(const float* in, std::size_t in_stride, int cols, int
         const float* src = in + b * in_stride;
         auto* dst = reinterpret_cast<std::uint8_t*>(x + b * xs);
         for (int j = 0; j < nblocks; ++j) {
-            const int c0 = j * kInt8Block * 4;
-            const int e1 = std::min(c0 + kInt8Block * 4, ksteps * 4);
-            const int c1 = std::min(e1, cols);
+            const auto [c0, c1, e1] = int8_span(j, cols, ksteps);
             float amax = 0.0f;
             for (int c = c0; c < c1; ++c) amax = std::max(amax, std::fabs(src[c]));
-            const float scale = amax > 0.0f ? amax / 127.0f : 1.0f;
+            const float scale = int8_scale(amax);
             const float inv = 1.0f / scale;
             xscale[b * nblocks + j] = scale;
             for (int c = c0; c < e1; ++c) {
@@ -182,32 +156,54 @@ struct KernelSet {
     MatmulFn matmul;
     PrepareFn prepare;
     GatherFn gather;
-    bool simd;
 };
 
-// The kernels of a precision: AVX-512 when allowed and the processor has the instructions, else portable.
-KernelSet kernels_for(Precision precision, bool allow_simd) {
-    const CpuKernels& cpu = cpu_kernels();
-    (void)cpu;
-    (void)allow_simd;
+// The kernels of a precision on a path the processor runs (resolve_simd_path() made sure of that).
+KernelSet kernels_for(Precision precision, SimdPath path) {
+    switch (path) {
+        case SimdPath::avx512:
+            switch (precision) {
+#if defined(I2A_HAVE_AVX512_F32)
+                case Precision::fp32:
+                    return {matmul_f32_avx512, prepare_f32_portable, gather_f32_avx512};
+#endif
+#if defined(I2A_HAVE_AVX512_BF16)
+                case Precision::bf16:
+                    return {matmul_bf16_avx512, prepare_bf16_avx512, gather_bf16_avx512};
+#endif
+#if defined(I2A_HAVE_AVX512_INT8)
+                case Precision::int8:
+                    return {matmul_int8_avx512, prepare_int8_avx512, gather_int8_avx512};
+#endif
+                default:
+                    break;
+            }
+            break;
+        case SimdPath::avx2:
+#if defined(I2A_HAVE_AVX2)
+            switch (precision) {
+                case Precision::fp32:
+                    return {matmul_f32_avx2, prepare_f32_portable, gather_f32_avx2};
+                case Precision::bf16:
+                    return {matmul_bf16_avx2, prepare_bf16_avx2, gather_bf16_avx2};
+                case Precision::int8:
+                    return {matmul_int8_avx2, prepare_int8_avx2, gather_int8_avx2};
+            }
+#endif
+            break;
+        case SimdPath::portable:
+        case SimdPath::automatic:
+            break;
+    }
     switch (precision) {
         case Precision::bf16:
-#if defined(I2A_HAVE_AVX512_BF16)
-            if (allow_simd && cpu.bf16) return {matmul_bf16_avx512, prepare_bf16_avx512, gather_bf16_avx512, true};
-#endif
-            return {matmul_bf16_portable, prepare_bf16_portable, gather_bf16_portable, false};
+            return {matmul_bf16_portable, prepare_bf16_portable, gather_bf16_portable};
         case Precision::int8:
-#if defined(I2A_HAVE_AVX512_INT8)
-            if (allow_simd && cpu.int8) return {matmul_int8_avx512, prepare_int8_avx512, gather_int8_avx512, true};
-#endif
-            return {matmul_int8_portable, prepare_int8_portable, gather_int8_portable, false};
+            return {matmul_int8_portable, prepare_int8_portable, gather_int8_portable};
         case Precision::fp32:
             break;
     }
-#if defined(I2A_HAVE_AVX512_F32)
-    if (allow_simd && cpu.f32) return {matmul_f32_avx512, prepare_f32_portable, gather_f32_avx512, true};
-#endif
-    return {matmul_f32_portable, prepare_f32_portable, gather_f32_portable, false};
+    return {matmul_f32_portable, prepare_f32_portable, gather_f32_portable};
 }
 
 // Column sums in the same order as the AVX-512 gathers (latent by latent, fp32 or exact int32 per row).
@@ -253,7 +249,7 @@ void gather_int8_portable(const ColumnsView& c, const std::int32_t* idx, std::si
 }
 
 OneHotColumns::OneHotColumns(const float* w, int rows, int cols, std::size_t row_stride, Precision precision,
-                             bool allow_simd)
+                             SimdPath path)
     : rows_(rows), cols_(cols), padded_rows_((rows + 15) / 16 * 16) {
     const std::size_t elt = precision == Precision::fp32 ? 4 : precision == Precision::bf16 ? 2 : 1;
     data_.assign(static_cast<std::size_t>(cols) * padded_rows_ * elt, 0);
@@ -275,7 +271,7 @@ OneHotColumns::OneHotColumns(const float* w, int rows, int cols, std::size_t row
             for (int r = 0; r < rows; ++r) {
                 float amax = 0.0f;
                 for (int c = 0; c < cols; ++c) amax = std::max(amax, std::fabs(weight(r, c)));
-                scale_[r] = amax > 0.0f ? amax / 127.0f : 1.0f;
+                scale_[r] = int8_scale(amax);
                 for (int c = 0; c < cols; ++c) {
                     reinterpret_cast<std::int8_t*>(data_.data())[c * pr + r] =
                         static_cast<std::int8_t>(std::clamp(std::nearbyint(weight(r, c) / scale_[r]), -127.0f, 127.0f));
@@ -283,7 +279,7 @@ OneHotColumns::OneHotColumns(const float* w, int rows, int cols, std::size_t row
             }
             break;
     }
-    gather_ = kernels_for(precision, allow_simd).gather;
+    gather_ = kernels_for(precision, i2a::controller::resolve_simd_path(path, precision)).gather;
 }
 
 std::size_t OneHotColumns::bytes_per_column() const noexcept {
@@ -291,8 +287,8 @@ std::size_t OneHotColumns::bytes_per_column() const noexcept {
 }
 
 PackedMatrix::PackedMatrix(const float* w, int rows, int cols, std::size_t row_stride, const float* bias,
-                           Precision precision, bool allow_simd)
-    : precision_(precision), rows_(rows), cols_(cols), panels_((rows + 15) / 16), ksteps_(ksteps_for(precision, cols)) {
+                           Precision precision, SimdPath path)
+    : precision_(precision), path_(i2a::controller::resolve_simd_path(path, precision)), rows_(rows), cols_(cols), panels_((rows + 15) / 16), ksteps_(ksteps_for(precision, cols)) {
     const std::size_t pstride = static_cast<std::size_t>(ksteps_) * 64;
     data_.assign(static_cast<std::size_t>(panels_) * pstride, 0);
     bias_.assign(static_cast<std::size_t>(panels_) * 16, 0.0f);
@@ -318,7 +314,7 @@ PackedMatrix::PackedMatrix(const float* w, int rows, int cols, std::size_t row_s
             for (int r = 0; r < rows; ++r) {
                 float amax = 0.0f;
                 for (int c = 0; c < cols; ++c) amax = std::max(amax, std::fabs(weight(r, c)));
-                const float scale = amax > 0.0f ? amax / 127.0f : 1.0f;
+                const float scale = int8_scale(amax);
                 scale_[r] = scale;
                 auto* panel = reinterpret_cast<std::int8_t*>(data_.data() + (r / 16) * pstride);
                 for (int c = 0; c < cols; ++c) {
@@ -333,10 +329,9 @@ PackedMatrix::PackedMatrix(const float* w, int rows, int cols, std::size_t row_s
             break;
         }
     }
-    const KernelSet k = kernels_for(precision, allow_simd);
+    const KernelSet k = kernels_for(precision, path_);
     matmul_ = k.matmul;
     prepare_ = k.prepare;
-    simd_ = k.simd;
 }
 
 MatView PackedMatrix::view() const noexcept {

@@ -5,6 +5,9 @@
 #include <cstdint>
 #include <cstdlib>
 #include <new>
+#include <string>
+#include <string_view>
+#include <utility>
 #include <vector>
 
 #include "i2a/controller/controller.hpp"
@@ -39,14 +42,27 @@ struct AlignedAllocator {
 template <class T>
 using AlignedVector = std::vector<T, AlignedAllocator<T>>;
 
-/// Which kernels this processor can run.
-struct CpuKernels {
-    bool f32 = false;
-    bool bf16 = false;
-    bool int8 = false;
+/// The instruction-set extensions of the processor that the kernel paths need or report (Linux's names).
+struct CpuFeatures {
+    bool sse4_2 = false, avx = false, avx2 = false, fma = false, f16c = false;
+    bool avx512f = false, avx512bw = false, avx512dq = false, avx512vl = false, avx512_bf16 = false,
+         avx512_vnni = false, avx_vnni = false;
+    /// Every field with its name, in declaration order.
+    std::vector<std::pair<const char*, bool>> named() const;
 };
-/// Detected once per process.
-const CpuKernels& cpu_kernels() noexcept;
+/// This processor's, detected once per process.
+const CpuFeatures& cpu_features() noexcept;
+
+/// Whether this build has the kernels of `path` for `precision` (portable and automatic: always).
+bool compiled_in(SimdPath path, Precision precision) noexcept;
+/// The extensions `path` needs for `precision` that `cpu` lacks, comma-separated ("" when none).
+std::string missing_instructions(SimdPath path, Precision precision, const CpuFeatures& cpu);
+/// Why `path` cannot run `precision` on `cpu` with this build ("" when it can).
+std::string unavailable_reason(SimdPath path, Precision precision, const CpuFeatures& cpu);
+/// parse_simd_path() with the key to name in the error.
+SimdPath parse_simd_path(std::string_view text, const std::string& key);
+/// resolve_simd_path() with the environment's I2A_SIMD value (null when unset) and the processor given.
+SimdPath resolve_simd_path(SimdPath requested, Precision precision, const char* environment, const CpuFeatures& cpu);
 
 /// Words of activation per input column group: ksteps for `cols` inputs at `precision`.
 int ksteps_for(Precision precision, int cols) noexcept;
@@ -55,16 +71,17 @@ int ksteps_for(Precision precision, int cols) noexcept;
 class PackedMatrix {
   public:
     PackedMatrix() = default;
-    /// Packs rows x cols weights `w` (row r at w + r * row_stride) and `bias` (rows floats, or null).
+    /// Packs rows x cols weights `w` (row r at w + r * row_stride) and `bias` (rows floats, or null) for the kernels
+    /// of `path` (automatic: resolve_simd_path()). Throws i2a::ConfigError when `path` cannot run here.
     PackedMatrix(const float* w, int rows, int cols, std::size_t row_stride, const float* bias, Precision precision,
-                 bool allow_simd);
+                 SimdPath path);
 
     MatView view() const noexcept;
     int rows() const noexcept { return rows_; }
     int cols() const noexcept { return cols_; }
     int ksteps() const noexcept { return ksteps_; }
     Precision precision() const noexcept { return precision_; }
-    bool simd() const noexcept { return simd_; }
+    SimdPath path() const noexcept { return path_; }
     /// Activation scales per batch item that prepare() writes (int8: one per block; otherwise 1, unused).
     int scale_stride() const noexcept { return precision_ == Precision::int8 ? int8_blocks(ksteps_) : 1; }
     /// Bytes a product reads: packed weights, bias and int8 scales.
@@ -86,7 +103,7 @@ class PackedMatrix {
 
   private:
     Precision precision_ = Precision::fp32;
-    bool simd_ = false;
+    SimdPath path_ = SimdPath::portable;
     int rows_ = 0;
     int cols_ = 0;
     int panels_ = 0;
@@ -103,8 +120,8 @@ class PackedMatrix {
 class OneHotColumns {
   public:
     OneHotColumns() = default;
-    /// Stores rows x cols weights `w` (row r at w + r * row_stride).
-    OneHotColumns(const float* w, int rows, int cols, std::size_t row_stride, Precision precision, bool allow_simd);
+    /// Stores rows x cols weights `w` (row r at w + r * row_stride) for the kernels of `path` (as PackedMatrix).
+    OneHotColumns(const float* w, int rows, int cols, std::size_t row_stride, Precision precision, SimdPath path);
 
     int rows() const noexcept { return rows_; }
     int cols() const noexcept { return cols_; }

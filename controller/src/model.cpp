@@ -35,6 +35,35 @@ Precision parse_precision(std::string_view text) {
     throw ConfigError("", 0, "precision", "unknown precision '" + std::string(text) + "' (known: fp32, bf16, int8)");
 }
 
+namespace detail {
+
+ElementwiseOps elementwise_for(SimdPath path) noexcept {
+#if defined(I2A_HAVE_AVX512_F32)
+    if (path == SimdPath::avx512) return {norm_silu_avx512, gru_avx512, softmax_mix_avx512, symlog_avx512};
+#endif
+#if defined(I2A_HAVE_AVX2)
+    if (path == SimdPath::avx2) return {norm_silu_avx2, gru_avx2, softmax_mix_avx2, symlog_avx2};
+#endif
+    (void)path;
+    return {norm_silu_eigen, gru_eigen, softmax_mix_eigen, symlog_eigen};
+}
+
+const char* kernel_name(SimdPath path, Precision precision) noexcept {
+    const bool bf16 = precision == Precision::bf16, int8 = precision == Precision::int8;
+    switch (path) {
+        case SimdPath::avx512:
+            return int8 ? "avx512-vnni" : bf16 ? "avx512-bf16" : "avx512-fma";
+        case SimdPath::avx2:
+            return int8 ? "avx2-int8-maddubs" : bf16 ? "avx2-bf16-widen-fma" : "avx2-fma";
+        case SimdPath::portable:
+        case SimdPath::automatic:
+            break;
+    }
+    return "portable";
+}
+
+}  // namespace detail
+
 namespace {
 
 AlignedVector<float> copy_of(const Tensor& t) { return AlignedVector<float>(t.data.begin(), t.data.end()); }
@@ -42,6 +71,7 @@ AlignedVector<float> copy_of(const Tensor& t) { return AlignedVector<float>(t.da
 struct Packer {
     const Weights& w;
     ModelOptions options;
+    SimdPath path;  ///< resolved
     int max_ksteps = 0;
     int max_scale_stride = 1;
 
@@ -58,7 +88,7 @@ struct Packer {
     PackedMatrix columns(const detail::LayerSpec& l, int c0, int c1, bool with_bias) {
         const Tensor& weight = w.at(l.name + ".weight");
         PackedMatrix m(weight.data.data() + c0, l.out, c1 - c0, static_cast<std::size_t>(l.in),
-                       with_bias ? w.at(l.name + ".bias").data.data() : nullptr, options.precision, options.allow_simd);
+                       with_bias ? w.at(l.name + ".bias").data.data() : nullptr, options.precision, path);
         track(m);
         return m;
     }
@@ -68,7 +98,7 @@ struct Packer {
     // Columns [c0, c1) of a dense layer as one-hot columns.
     OneHotColumns onehot(const detail::LayerSpec& l, int c0, int c1) {
         return OneHotColumns(w.at(l.name + ".weight").data.data() + c0, l.out, c1 - c0, static_cast<std::size_t>(l.in),
-                             options.precision, options.allow_simd);
+                             options.precision, path);
     }
 
     // A layer whose whole input is one-hot (dynin1 reads z_{t-1}).
@@ -102,12 +132,12 @@ struct Packer {
             const std::size_t offset = static_cast<std::size_t>(g) * b.out_per_block * in_g;
             b.blocks.emplace_back(weight.data.data() + offset, b.out_per_block, own_in, stride,
                                   shared_in > 0 || bias == nullptr ? nullptr : bias + g * b.out_per_block,
-                                  options.precision, options.allow_simd);
+                                  options.precision, path);
             track(b.blocks.back());
         }
         if (shared_in > 0) {
             b.shared = PackedMatrix(weight.data.data() + own_in, l.out, shared_in, stride, bias, options.precision,
-                                    options.allow_simd);
+                                    path);
             track(b.shared);
         }
         b.norm_scale = norm_of(l);
@@ -117,7 +147,7 @@ struct Packer {
     ConvLayer conv(const detail::LayerSpec& l, int in_w, int in_h) {
         const Tensor& weight = w.at(l.name + ".weight");
         ConvLayer c{PackedMatrix(weight.data.data(), l.out, l.in * 16, static_cast<std::size_t>(l.in) * 16,
-                                 w.at(l.name + ".bias").data.data(), options.precision, options.allow_simd),
+                                 w.at(l.name + ".bias").data.data(), options.precision, path),
                     norm_of(l),
                     l.in,
                     l.out,
@@ -139,7 +169,9 @@ std::shared_ptr<const Model> Model::create(const HyperParams& hp, const Weights&
     impl->hp = hp;
     impl->options = options;
     impl->null_embedding = copy_of(weights.at(detail::null_embedding_name()));
-    Packer pk{weights, options};
+    const SimdPath path = resolve_simd_path(options.simd, options.precision);
+    impl->path = path;
+    Packer pk{weights, options, path};
     int img_w = hp.image_width, img_h = hp.image_height;
     Impl& m = *impl;
     const std::map<std::string, DenseLayer*> single = {
@@ -176,7 +208,7 @@ std::shared_ptr<const Model> Model::create(const HyperParams& hp, const Weights&
             const Tensor& weight = weights.at(n + ".weight");
             m.instr.hid =
                 PackedMatrix(weight.data.data() + own + 3 * H, l.out, H, static_cast<std::size_t>(own + 4 * H),
-                             weights.at(n + ".bias").data.data(), options.precision, options.allow_simd);
+                             weights.at(n + ".bias").data.data(), options.precision, path);
             pk.track(m.instr.hid);
             continue;
         }
@@ -212,23 +244,12 @@ std::shared_ptr<const Model> Model::create(const HyperParams& hp, const Weights&
     }
     impl->max_ksteps = pk.max_ksteps;
     impl->max_scale_stride = pk.max_scale_stride;
-    const bool simd = impl->instr.lang_proj.matrix.simd();
-    impl->norm_silu = detail::norm_silu_eigen;
-    impl->gru = detail::gru_eigen;
-    impl->softmax_mix = detail::softmax_mix_eigen;
-    impl->symlog = detail::symlog_eigen;
-#if defined(I2A_HAVE_AVX512_F32)
-    if (options.allow_simd && detail::cpu_kernels().f32) {
-        impl->norm_silu = detail::norm_silu_avx512;
-        impl->gru = detail::gru_avx512;
-        impl->softmax_mix = detail::softmax_mix_avx512;
-        impl->symlog = detail::symlog_avx512;
-    }
-#endif
-    impl->kernel_name = simd ? (options.precision == Precision::int8   ? "avx512-vnni"
-                                : options.precision == Precision::bf16 ? "avx512-bf16"
-                                                                       : "avx512-fma")
-                             : "portable";
+    const detail::ElementwiseOps ops = detail::elementwise_for(path);
+    impl->norm_silu = ops.norm_silu;
+    impl->gru = ops.gru;
+    impl->softmax_mix = ops.softmax_mix;
+    impl->symlog = ops.symlog;
+    impl->kernel_name = detail::kernel_name(path, options.precision);
     // The terms every agent starts from: the null embedding's, and the reset state's (ê_{t-1} = 0).
     const std::size_t D = hp.deter, H = hp.hidden, U = hp.units;
     AlignedVector<std::uint32_t> words(static_cast<std::size_t>(m.max_ksteps));
@@ -275,7 +296,8 @@ void Model::Impl::instruction_terms(const float* e, const detail::TermScratch& s
 
 const HyperParams& Model::hparams() const noexcept { return impl_->hp; }
 Precision Model::precision() const noexcept { return impl_->options.precision; }
-const char* Model::kernel_name() const noexcept { return impl_->kernel_name.c_str(); }
+const char* Model::kernel_name() const noexcept { return impl_->kernel_name; }
+SimdPath Model::simd_path() const noexcept { return impl_->path; }
 
 namespace {
 

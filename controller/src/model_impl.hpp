@@ -12,11 +12,23 @@ namespace i2a::controller::detail {
 /// RMSNorm epsilon (DreamerV3's Norm).
 constexpr float kNormEps = 1e-4f;
 
-/// The Eigen element-wise ops of the step (controller.cpp), used without AVX-512.
+/// The Eigen element-wise ops of the step (controller.cpp), used by the portable path.
 void norm_silu_eigen(float* y, std::size_t ys, int rows, int n, const float* scale, float eps);
 void gru_eigen(const float* gates, const float* h, float* out, int n);
 void softmax_mix_eigen(float* x, int groups, int classes, float unimix);
 void symlog_eigen(const float* in, float* out, int n);
+
+/// The element-wise ops of one path.
+struct ElementwiseOps {
+    NormSiluFn norm_silu;
+    GruFn gru;
+    SoftmaxMixFn softmax_mix;
+    SymlogFn symlog;
+};
+/// The element-wise ops of a resolved path (AVX2, AVX-512 or Eigen).
+ElementwiseOps elementwise_for(SimdPath path) noexcept;
+/// Model::kernel_name() of a resolved path and precision, e.g. "avx2-int8-maddubs".
+const char* kernel_name(SimdPath path, Precision precision) noexcept;
 
 /// A dense layer y = W x + b, optionally followed by RMSNorm (learned scale) and SiLU.
 ///
@@ -102,8 +114,9 @@ namespace i2a::controller {
 struct Model::Impl {
     HyperParams hp;
     ModelOptions options;
-    std::string kernel_name;
-    detail::NormSiluFn norm_silu = nullptr;  ///< element-wise ops: AVX-512 when the matrices use it, else Eigen
+    SimdPath path = SimdPath::portable;  ///< resolved: the path of every matrix and element-wise op
+    const char* kernel_name = "";
+    detail::NormSiluFn norm_silu = nullptr;  ///< element-wise ops of `path`
     detail::GruFn gru = nullptr;
     detail::SoftmaxMixFn softmax_mix = nullptr;
     detail::SymlogFn symlog = nullptr;

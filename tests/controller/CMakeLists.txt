@@ -1,6 +1,7 @@
 # Controller tests: pure compute, label unit.
 i2a_add_test(controller_unit_tests LABEL unit
   SOURCES reference_test.cpp precision_test.cpp weights_test.cpp controller_test.cpp language_test.cpp config_test.cpp
+    simd_path_test.cpp
   LIBRARIES i2a::controller nlohmann_json::nlohmann_json)
 target_include_directories(controller_unit_tests PRIVATE ${I2A_CONTROLLER_DIR}/src)
 

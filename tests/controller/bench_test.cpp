@@ -4,6 +4,7 @@
 #include <sstream>
 
 #include "controller_bench.hpp"
+#include "i2a/controller/controller.hpp"
 #include "i2a/core/error.hpp"
 
 namespace i2a::bench {
@@ -17,13 +18,17 @@ TEST(ControllerBench, RowsCarryTheRooflineFields) {
     o.seconds_per_row = 0.05;
     std::ostringstream progress;
     const nlohmann::json r = run_controller_bench(o, &progress);
-    for (const char* k : {"bandwidth_gbps", "peak_gflops", "rows", "baseline_rows"}) ASSERT_TRUE(r.contains(k)) << k;
+    for (const char* k : {"bandwidth_gbps", "peak_gflops", "rows", "baseline_rows", "simd", "simd_requested",
+                          "cpu_model", "cpu_flags", "peak_kind"}) {
+        ASSERT_TRUE(r.contains(k)) << k;
+    }
+    EXPECT_TRUE(r["cpu_flags"].is_array());
     EXPECT_GT(r["bandwidth_gbps"].get<double>(), 0.0);
     EXPECT_GT(r["peak_gflops"].get<double>(), 0.0);
     ASSERT_EQ(r["rows"].size(), 4u);
     for (const auto& row : r["rows"]) {
-        for (const char* k : {"preset", "precision", "batch", "ms_per_step", "steps_per_s", "weight_bytes", "flops",
-                              "bound_ms", "ratio_to_bound"}) {
+        for (const char* k : {"preset", "precision", "simd", "kernel", "batch", "ms_per_step", "steps_per_s",
+                              "weight_bytes", "flops", "peak_gflops", "peak_kind", "bound_ms", "ratio_to_bound"}) {
             ASSERT_TRUE(row.contains(k)) << k;
         }
         const double ms = row["ms_per_step"], bound = row["bound_ms"];
@@ -42,6 +47,30 @@ TEST(ControllerBench, RowsCarryTheRooflineFields) {
     EXPECT_NE(progress.str().find("int8"), std::string::npos);
 }
 
+// Each path this machine runs, chosen by the option: every row runs on it, and the roofline's peaks are that path's.
+TEST(ControllerBench, RunsTheRequestedPath) {
+    std::vector<std::string> peak_kinds;
+    for (const char* path : {"portable", "avx2", "avx512"}) {
+        if (!controller::simd_path_available(controller::parse_simd_path(path), controller::Precision::int8)) continue;
+        ControllerBenchOptions o;
+        o.presets = {"tiny"};
+        o.precisions = {"int8"};
+        o.batches = {1};
+        o.seconds_per_row = 0.02;
+        o.eigen_baseline = false;
+        o.simd = path;
+        const nlohmann::json r = run_controller_bench(o, nullptr);
+        EXPECT_EQ(r["simd"], path);
+        EXPECT_EQ(r["simd_requested"], path);
+        ASSERT_EQ(r["rows"].size(), 1u);
+        EXPECT_EQ(r["rows"][0]["simd"], path);
+        peak_kinds.push_back(r["rows"][0]["peak_kind"]);
+        EXPECT_NE(format_controller_bench(r).find(std::string("simd ") + path), std::string::npos);
+    }
+    ASSERT_FALSE(peak_kinds.empty());
+    for (std::size_t i = 1; i < peak_kinds.size(); ++i) EXPECT_NE(peak_kinds[i], peak_kinds[0]) << "one peak per path";
+}
+
 TEST(ControllerBench, BadOptions) {
     ControllerBenchOptions o;
     o.presets = {"size7m"};
@@ -52,6 +81,9 @@ TEST(ControllerBench, BadOptions) {
     o = {};
     o.batches = {0};
     EXPECT_THROW(run_controller_bench(o, nullptr), Error);
+    o = {};
+    o.simd = "avx1024";
+    EXPECT_THROW(run_controller_bench(o, nullptr), ConfigError);
 }
 
 }  // namespace

@@ -10,6 +10,7 @@
 
 #include "i2a/controller/language_encoder.hpp"
 #include "i2a/core/error.hpp"
+#include "simd_paths.hpp"
 #include "test_support.hpp"
 
 namespace i2a::controller::test {
@@ -196,11 +197,16 @@ TEST(Sampling, TemperatureSharpensTheActor) {
     EXPECT_LT(top_share(5.0f), top_share(0.05f));
 }
 
-TEST(Batch, EqualsSeparateControllers) {
+// Batches on every path: each register blocking of a batch must add a row's products in the order one agent does.
+class Batch : public ::testing::TestWithParam<SimdPath> {};
+
+INSTANTIATE_TEST_SUITE_P(Paths, Batch, ::testing::ValuesIn(all_paths()), path_name);
+
+TEST_P(Batch, EqualsSeparateControllers) {
     const HyperParams hp = sizes("tiny", 24, 6, 2, true);
     for (Precision p : {Precision::fp32, Precision::bf16, Precision::int8}) {
-        ModelOptions mo;
-        mo.precision = p;
+        if (!runs_here(GetParam(), p)) continue;
+        const ModelOptions mo{p, GetParam()};
         const auto model = Model::create(hp, perturbed_weights(hp, 5), mo);
         const ControllerOptions co = deterministic();
         constexpr int n = 11;  // more than one chunk of 8
@@ -231,11 +237,11 @@ TEST(Batch, EqualsSeparateControllers) {
 // Each agent of a batch changes its embedding (new ids, the same id with another embedding, none) and is reset at
 // its own steps, and some instructions complete: in every precision the batch still equals one controller per
 // agent, bit for bit, so the cached instruction terms are per agent.
-TEST(Batch, EqualsSeparateControllersThroughInstructionChanges) {
+TEST_P(Batch, EqualsSeparateControllersThroughInstructionChanges) {
     const HyperParams hp = sizes("tiny", 24, 6, 2);
     for (Precision p : {Precision::fp32, Precision::bf16, Precision::int8}) {
-        ModelOptions mo;
-        mo.precision = p;
+        if (!runs_here(GetParam(), p)) continue;
+        const ModelOptions mo{p, GetParam()};
         const auto model = Model::create(hp, perturbed_weights(hp, 8), mo);
         ControllerOptions co = deterministic(0.6f);  // each agent of a batch samples from its own stream
         co.compute_value = true;
@@ -476,7 +482,7 @@ TEST(Accounting, BytesAndFlops) {
     // added, no multiplication.
     macs -= H * SC + 2 * U * SC;
     const std::size_t adds = S * (H + 2 * U);
-    const auto f32 = Model::create(hp, w), i8 = Model::create(hp, w, {Precision::int8, true});
+    const auto f32 = Model::create(hp, w), i8 = Model::create(hp, w, {Precision::int8});
     EXPECT_EQ(f32->step_flops(), 2 * macs + adds);
     const std::size_t value_macs = D * U + static_cast<std::size_t>(hp.value_layers - 1) * U * U + U * hp.value_bins;
     EXPECT_EQ(f32->step_flops(true), 2 * (macs + value_macs) + adds + S * U);

@@ -8,6 +8,7 @@
 #include <new>
 
 #include "i2a/controller/controller.hpp"
+#include "simd_paths.hpp"
 #include "test_support.hpp"
 
 // The replacements below pair malloc with free on purpose; GCC flags that pairing in general.
@@ -77,8 +78,9 @@ TEST(NoMalloc, GuardsAreLive) {
 TEST(NoMalloc, StepsAllocateNothing) {
     const HyperParams hp = sizes("tiny", 24, 6, 2, true);
     for (Precision p : {Precision::fp32, Precision::bf16, Precision::int8}) {
-        for (bool simd : {true, false}) {
-            const auto model = Model::create(hp, perturbed_weights(hp, 2), ModelOptions{p, simd});
+        for (SimdPath path : all_paths()) {
+            if (!runs_here(path, p)) continue;
+            const auto model = Model::create(hp, perturbed_weights(hp, 2), ModelOptions{p, path});
             ControllerOptions co;
             co.compute_value = true;
             co.strict = true;
@@ -111,7 +113,7 @@ TEST(NoMalloc, StepsAllocateNothing) {
                     }
                 }
             }
-            EXPECT_EQ(g_allocations.load(), 0) << to_string(p) << (simd ? " simd" : " portable");
+            EXPECT_EQ(g_allocations.load(), 0) << to_string(p) << " " << to_string(path);
             EXPECT_EQ(steps, 20);
             EXPECT_EQ(out[3].status, StepStatus::observation_size);
         }

@@ -1,15 +1,17 @@
-// bf16 and int8 weights stay close to fp32 and choose the same greedy actions; the AVX-512 and portable
-// kernels agree.
+// bf16 and int8 weights stay close to fp32 and choose the same greedy actions, on every path; the AVX2 and AVX-512
+// kernels agree with the portable ones.
 #include <gtest/gtest.h>
 
 #include <cstdio>
 #include <cstring>
 #include <set>
+#include <tuple>
 
 #include "i2a/controller/controller.hpp"
 #include "kernels.hpp"
 #include "model_impl.hpp"
 #include "reference_model.hpp"
+#include "simd_paths.hpp"
 #include "test_support.hpp"
 
 namespace i2a::controller::test {
@@ -23,7 +25,7 @@ struct Tolerance {
     double same_latents;  ///< share of the inputs away from ties whose latent modes all equal fp32's
 };
 
-class ReducedPrecision : public ::testing::TestWithParam<Tolerance> {};
+class ReducedPrecision : public ::testing::TestWithParam<std::tuple<Tolerance, SimdPath>> {};
 
 // A fixed test set: 96 agents, one step each from a fresh episode with an instruction, greedy actions and
 // latent modes. Outputs are compared where fp32 is not at a decision boundary: the plain-loop reference (equal
@@ -33,7 +35,9 @@ class ReducedPrecision : public ::testing::TestWithParam<Tolerance> {};
 // through the heads' z input: that is a discrete choice, not an error of the arithmetic, so p_stop is compared
 // where every latent mode equals fp32's, and the share of such inputs is checked on its own.
 TEST_P(ReducedPrecision, CloseToFp32AndSameGreedyActions) {
-    const Tolerance tol = GetParam();
+    const auto [tol, path] = GetParam();
+    I2A_REQUIRE_PATH(path, Precision::fp32);
+    I2A_REQUIRE_PATH(path, tol.precision);
     const HyperParams hp = sizes("size1m", 32, 8, 0);
     Weights w = perturbed_weights(hp, 21);
     for (float& v : w.at("rssm.post.out.weight").data) v *= 12.0f;  // trained-like confident posteriors
@@ -43,9 +47,8 @@ TEST_P(ReducedPrecision, CloseToFp32AndSameGreedyActions) {
     co.latent_mode = true;
     co.stop_threshold = 1.0f;
     constexpr int n = 96;
-    ModelOptions reduced;
-    reduced.precision = tol.precision;
-    Controller a(Model::create(hp, w, ModelOptions{}), co, n);
+    const ModelOptions full{Precision::fp32, path}, reduced{tol.precision, path};
+    Controller a(Model::create(hp, w, full), co, n);
     Controller b(Model::create(hp, w, reduced), co, n);
     const auto obs = observations(hp.obs_dim, n, 5);
     std::vector<Observation> views;
@@ -84,9 +87,9 @@ TEST_P(ReducedPrecision, CloseToFp32AndSameGreedyActions) {
         distinct.insert(ra[i].action.discrete);
     }
     std::printf(
-        "%s: worst normalised h error %.2e, worst |p_stop delta| %.2e, %d of %d inputs away from ties, %d of "
+        "%s on %s: worst normalised h error %.2e, worst |p_stop delta| %.2e, %d of %d inputs away from ties, %d of "
         "them with fp32's latent modes\n",
-        to_string(tol.precision), worst_h, worst_p, kept, n, same_latents);
+        to_string(tol.precision), to_string(path), worst_h, worst_p, kept, n, same_latents);
     EXPECT_GE(kept, n / 2) << "too few inputs away from ties";
     EXPECT_GE(same_latents, tol.same_latents * kept) << "latent modes differing from fp32 too often";
     EXPECT_GE(distinct.size(), 3u) << "the test set should exercise several actions";
@@ -96,19 +99,33 @@ TEST_P(ReducedPrecision, CloseToFp32AndSameGreedyActions) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Precisions, ReducedPrecision,
-                         ::testing::Values(Tolerance{Precision::bf16, 2e-2, 3e-2, 0.9},
-                                           Tolerance{Precision::int8, 5e-2, 5e-2, 0.7}),
-                         [](const auto& p) { return std::string(to_string(p.param.precision)); });
+                         ::testing::Combine(::testing::Values(Tolerance{Precision::bf16, 2e-2, 3e-2, 0.9},
+                                                              Tolerance{Precision::int8, 5e-2, 5e-2, 0.7}),
+                                            ::testing::ValuesIn(all_paths())),
+                         [](const auto& p) {
+                             return std::string(to_string(std::get<0>(p.param).precision)) + "_" +
+                                    to_string(std::get<1>(p.param));
+                         });
 
-// Each precision's AVX-512 kernel against its portable kernel on odd shapes and batches (padding, masks, the
-// batch > 8 path). int8 accumulates exactly in both; fp32/bf16 differ only in summation order.
-TEST(Kernels, SimdMatchesPortable) {
+// The SIMD paths, each against the portable one.
+class Kernels : public ::testing::TestWithParam<SimdPath> {};
+
+INSTANTIATE_TEST_SUITE_P(Paths, Kernels, ::testing::Values(SimdPath::avx2, SimdPath::avx512), path_name);
+
+// Each precision's kernel against its portable kernel on odd shapes and batches (padding, masks, every register
+// blocking of 1..8 items, the batch > 8 path). int8 accumulates exactly in both; fp32/bf16 differ only in
+// summation order.
+TEST_P(Kernels, SimdMatchesPortable) {
+    const SimdPath path = GetParam();
+    I2A_REQUIRE_PATH(path, Precision::fp32);
     std::mt19937_64 gen(3);
     std::normal_distribution<float> nd(0.0f, 1.0f);
     for (Precision p : {Precision::fp32, Precision::bf16, Precision::int8}) {
+        if (!runs_here(path, p)) continue;
         for (auto [rows, cols, batch] :
              {std::tuple{1, 1, 1}, std::tuple{17, 3, 2}, std::tuple{33, 130, 5}, std::tuple{200, 77, 8},
-              std::tuple{48, 300, 11}, std::tuple{129, 64, 20}, std::tuple{20, 2500, 3}}) {
+              std::tuple{48, 300, 11}, std::tuple{129, 64, 20}, std::tuple{20, 2500, 3}, std::tuple{72, 131, 4},
+              std::tuple{136, 129, 6}, std::tuple{9, 40, 7}, std::tuple{264, 65, 1}, std::tuple{56, 257, 2}}) {
             std::vector<float> wt(static_cast<std::size_t>(rows) * cols), bias(rows),
                 x(static_cast<std::size_t>(batch) * cols);
             for (auto& v : wt) v = nd(gen);
@@ -117,7 +134,8 @@ TEST(Kernels, SimdMatchesPortable) {
             std::vector<float> y[2], scales[2];
             std::vector<std::uint32_t> words[2];
             for (int simd = 0; simd < 2; ++simd) {
-                const detail::PackedMatrix m(wt.data(), rows, cols, cols, bias.data(), p, simd == 1);
+                const detail::PackedMatrix m(wt.data(), rows, cols, cols, bias.data(), p,
+                                             simd == 1 ? path : SimdPath::portable);
                 // One guard word after the activations of every item: the conversion writes only its own words.
                 const std::size_t xs = m.ksteps() + 1;
                 words[simd].assign(batch * xs, 0xdeadbeefu);
@@ -127,8 +145,8 @@ TEST(Kernels, SimdMatchesPortable) {
                 m.prepare(x.data(), cols, batch, words[simd].data(), xs, scales[simd].data());
                 m.multiply(words[simd].data(), xs, scales[simd].data(), batch, y[simd].data(), rows + 3);
             }
-            const std::string what = std::string(to_string(p)) + " " + std::to_string(rows) + "x" +
-                                     std::to_string(cols) + " batch " + std::to_string(batch);
+            const std::string what = std::string(to_string(p)) + " " + to_string(path) + " " + std::to_string(rows) +
+                                     "x" + std::to_string(cols) + " batch " + std::to_string(batch);
             // Both conversions produce the same activation words and scales (int8: the same quantisation).
             EXPECT_EQ(words[1], words[0]) << what;
             EXPECT_EQ(scales[1], scales[0]) << what;
@@ -139,12 +157,15 @@ TEST(Kernels, SimdMatchesPortable) {
     }
 }
 
-// The one-hot column sums (the latents' columns) of each precision: AVX-512 against portable, on odd row counts,
+// The one-hot column sums (the latents' columns) of each precision: SIMD against portable, on odd row counts,
 // more than 128 rows (several chunks), absent latents (-1), a shared bias as the base, and in place.
-TEST(Kernels, OneHotColumnsSimdMatchesPortable) {
+TEST_P(Kernels, OneHotColumnsSimdMatchesPortable) {
+    const SimdPath path = GetParam();
+    I2A_REQUIRE_PATH(path, Precision::fp32);
     std::mt19937_64 gen(6);
     std::normal_distribution<float> nd(0.0f, 1.0f);
     for (Precision p : {Precision::fp32, Precision::bf16, Precision::int8}) {
+        if (!runs_here(path, p)) continue;
         for (int rows : {1, 17, 200, 300}) {
             constexpr int cols = 24, count = 6, batch = 3;
             std::vector<float> wt(static_cast<std::size_t>(rows) * cols), bias(rows);
@@ -154,7 +175,7 @@ TEST(Kernels, OneHotColumnsSimdMatchesPortable) {
             for (int i = 0; i < batch * count; ++i) idx[i] = i % 5 == 4 ? -1 : static_cast<std::int32_t>(gen() % cols);
             std::vector<float> y[2], in_place[2];
             for (int simd = 0; simd < 2; ++simd) {
-                const detail::OneHotColumns c(wt.data(), rows, cols, cols, p, simd == 1);
+                const detail::OneHotColumns c(wt.data(), rows, cols, cols, p, simd == 1 ? path : SimdPath::portable);
                 y[simd].assign(static_cast<std::size_t>(batch) * (rows + 2), 7.0f);
                 c.gather(idx.data(), count, count, batch, bias.data(), 0, y[simd].data(), rows + 2);
                 in_place[simd] = y[simd];
@@ -170,7 +191,7 @@ TEST(Kernels, OneHotColumnsSimdMatchesPortable) {
                         if (j >= 0) ref[b * (rows + 2) + r] += wt[static_cast<std::size_t>(r) * cols + j];
                     }
                 }
-            const std::string what = std::string(to_string(p)) + " rows " + std::to_string(rows);
+            const std::string what = std::string(to_string(p)) + " " + to_string(path) + " rows " + std::to_string(rows);
             EXPECT_LT(normalised_error(y[1], y[0], y[0].size()), 1e-6) << what;
             EXPECT_LT(normalised_error(in_place[1], in_place[0], y[0].size()), 1e-6) << what;
             EXPECT_LT(normalised_error(y[0], ref, y[0].size()), p == Precision::fp32 ? 1e-6 : 3e-2) << what;
@@ -180,13 +201,15 @@ TEST(Kernels, OneHotColumnsSimdMatchesPortable) {
     }
 }
 
-// The AVX-512 element-wise ops (polynomial exp and log, reciprocal by Newton step, in-vector group reductions)
+// The SIMD element-wise ops (polynomial exp and log, reciprocal by Newton step, in-vector group reductions)
 // against the Eigen ones on the shapes the presets use and on awkward ones.
-TEST(Kernels, ElementwiseSimdMatchesEigen) {
+TEST_P(Kernels, ElementwiseSimdMatchesEigen) {
+    const SimdPath path = GetParam();
+    I2A_REQUIRE_PATH(path, Precision::fp32);
     const HyperParams hp = sizes("tiny");
     const Weights w = perturbed_weights(hp, 1);
-    const auto simd = Model::create(hp, w, ModelOptions{Precision::fp32, true});
-    const auto plain = Model::create(hp, w, ModelOptions{Precision::fp32, false});
+    const auto simd = Model::create(hp, w, ModelOptions{Precision::fp32, path});
+    const auto plain = Model::create(hp, w, ModelOptions{Precision::fp32, SimdPath::portable});
     const Model::Impl &a = simd->impl(), &b = plain->impl();
     std::mt19937_64 gen(5);
     std::normal_distribution<float> nd(0.0f, 3.0f);
@@ -195,7 +218,7 @@ TEST(Kernels, ElementwiseSimdMatchesEigen) {
         for (auto& x : v) x = nd(gen) * scale;
         return v;
     };
-    for (int classes : {2, 3, 4, 8, 16, 24, 32}) {
+    for (int classes : {2, 3, 4, 8, 16, 24, 32, 64, 192}) {
         for (int groups : {1, 5, 32}) {
             std::vector<float> x = random(static_cast<std::size_t>(groups) * classes, classes == 16 ? 30.0f : 1.0f),
                                y = x;
@@ -214,7 +237,7 @@ TEST(Kernels, ElementwiseSimdMatchesEigen) {
     for (std::size_t i = 0; i < v.size(); ++i) {
         EXPECT_NEAR(sa[i], sb[i], 2e-7f * std::fabs(sb[i])) << "symlog(" << v[i] << ")";
     }
-    for (int n : {1, 17, 64, 256}) {
+    for (int n : {1, 7, 17, 64, 256, 1000}) {
         const std::vector<float> gates = random(3 * static_cast<std::size_t>(n), 1.0f), h = random(n, 0.3f);
         std::vector<float> ga(n), gb(n);
         a.gru(gates.data(), h.data(), ga.data(), n);
@@ -232,8 +255,13 @@ TEST(Kernels, ElementwiseSimdMatchesEigen) {
     }
 }
 
-// Quantised products stay within the error their storage implies.
-TEST(Kernels, QuantisationError) {
+// Quantised products stay within the error their storage implies, on every path.
+class Quantisation : public ::testing::TestWithParam<SimdPath> {};
+
+INSTANTIATE_TEST_SUITE_P(Paths, Quantisation, ::testing::ValuesIn(all_paths()), path_name);
+
+TEST_P(Quantisation, ErrorWithinWhatTheStorageImplies) {
+    const SimdPath path = GetParam();
     std::mt19937_64 gen(4);
     std::normal_distribution<float> nd(0.0f, 1.0f);
     const int rows = 64, cols = 512;
@@ -244,7 +272,8 @@ TEST(Kernels, QuantisationError) {
     for (int r = 0; r < rows; ++r)
         for (int c = 0; c < cols; ++c) ref[r] += static_cast<double>(wt[static_cast<std::size_t>(r) * cols + c]) * x[c];
     for (auto [p, limit] : {std::pair{Precision::bf16, 1e-2}, std::pair{Precision::int8, 3e-2}}) {
-        const detail::PackedMatrix m(wt.data(), rows, cols, cols, nullptr, p, true);
+        if (!runs_here(path, p)) continue;
+        const detail::PackedMatrix m(wt.data(), rows, cols, cols, nullptr, p, path);
         std::vector<std::uint32_t> words(m.ksteps());
         std::vector<float> scales(m.scale_stride()), y(rows);
         m.prepare(x.data(), cols, 1, words.data(), m.ksteps(), scales.data());

@@ -2,38 +2,59 @@
 #include <gtest/gtest.h>
 
 #include <random>
+#include <tuple>
 
 #include "i2a/controller/controller.hpp"
 #include "kernels.hpp"
 #include "layout.hpp"
 #include "reference_model.hpp"
+#include "simd_paths.hpp"
 #include "test_support.hpp"
 
 namespace i2a::controller::test {
 namespace {
 
+struct LayerProduct {
+    std::vector<std::uint32_t> words;
+    std::vector<float> scales, y;
+};
+
+// y = W x + bias for `batch` inputs through a matrix packed for `precision` and `path`.
+LayerProduct product(const std::vector<float>& wt, int rows, int cols, const std::vector<float>& bias,
+                     const std::vector<float>& x, int batch, Precision precision, SimdPath path) {
+    const detail::PackedMatrix m(wt.data(), rows, cols, cols, bias.data(), precision, path);
+    LayerProduct out;
+    out.words.resize(static_cast<std::size_t>(batch) * m.ksteps());
+    out.scales.resize(static_cast<std::size_t>(batch) * m.scale_stride());
+    out.y.resize(static_cast<std::size_t>(batch) * rows);
+    m.prepare(x.data(), cols, batch, out.words.data(), m.ksteps(), out.scales.data());
+    m.multiply(out.words.data(), m.ksteps(), out.scales.data(), batch, out.y.data(), rows);
+    return out;
+}
+
 struct Case {
     std::string preset;
     bool image;
-    bool simd;  ///< AVX-512 kernels and element-wise ops when the processor has them; else portable + Eigen
 };
 
-class ReferenceStep : public ::testing::TestWithParam<Case> {};
+class ReferenceStep : public ::testing::TestWithParam<std::tuple<Case, SimdPath>> {};
 
-// Several greedy steps (so the recurrence is exercised), with and without an instruction.
+// Several greedy steps (so the recurrence is exercised), with and without an instruction, on every path.
 TEST_P(ReferenceStep, MatchesPlainLoops) {
-    const Case c = GetParam();
+    const auto [c, path] = GetParam();
+    I2A_REQUIRE_PATH(path, Precision::fp32);
     const HyperParams hp = sizes(c.preset, 24, 6, 2, c.image);
     const Weights w = perturbed_weights(hp, 11);
     ModelOptions mo;
     mo.precision = Precision::fp32;
-    mo.allow_simd = c.simd;
+    mo.simd = path;
     ControllerOptions co;
     co.greedy = true;
     co.latent_mode = true;
     co.compute_value = true;
     co.stop_threshold = 1.0f;  // never reached (p_stop < 1), so the instruction stays in force
     Controller ctl(Model::create(hp, w, mo), co);
+    ASSERT_EQ(ctl.model().simd_path(), path);
     ReferenceModel ref(hp, w);
     const auto obs = observations(hp.obs_dim, 6, 3);
     const Setpoint sp = instruction(5, hp.embed_dim, 9);
@@ -55,12 +76,12 @@ TEST_P(ReferenceStep, MatchesPlainLoops) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Presets, ReferenceStep,
-                         ::testing::Values(Case{"tiny", false, true}, Case{"tiny", true, true},
-                                           Case{"size1m", false, true}, Case{"tiny", true, false},
-                                           Case{"size1m", false, false}),
+                         ::testing::Combine(::testing::Values(Case{"tiny", false}, Case{"tiny", true},
+                                                              Case{"size1m", false}),
+                                            ::testing::ValuesIn(all_paths())),
                          [](const auto& p) {
-                             return p.param.preset + (p.param.image ? "_image" : "") +
-                                    (p.param.simd ? "_simd" : "_portable");
+                             const Case& c = std::get<0>(p.param);
+                             return c.preset + (c.image ? "_image_" : "_") + to_string(std::get<1>(p.param));
                          });
 
 // The instruction layers run only when an agent's conditioning embedding changes; their cached terms must give
@@ -145,45 +166,56 @@ TEST(InstructionTerms, FollowTheStopHead) {
     }
 }
 
-// Every layer of every preset, at its real shape, against a double-precision plain loop (fp32 weights).
-class ReferenceLayers : public ::testing::TestWithParam<std::string> {};
+// Every layer of every preset, at its real shape, on every path and at every precision: fp32 against a
+// double-precision plain loop (normalised error below 1e-6); bf16 and int8 against the same loop within what their
+// storage implies (1e-2, 3e-2), and, off the portable path, against the portable kernels (the plain loops of the
+// quantised arithmetic): the same activation words and scales, results within 1e-6. size800m keeps its real column
+// counts with 64 rows per layer (its full matrices are several GB).
+class ReferenceLayers : public ::testing::TestWithParam<std::tuple<std::string, SimdPath>> {};
 
 TEST_P(ReferenceLayers, EveryLayerShape) {
-    const HyperParams hp = sizes(GetParam(), 64, 18, 0);
+    const auto [preset, path] = GetParam();
+    I2A_REQUIRE_PATH(path, Precision::fp32);
+    const HyperParams hp = sizes(preset, 64, 18, 0);
+    const int max_rows = preset == "size800m" ? 64 : 1 << 30;
     std::mt19937_64 gen(1);
     std::normal_distribution<float> nd(0.0f, 1.0f);
     constexpr int batch = 3;
     for (const auto& l : detail::model_layers(hp)) {
         if (l.kind == detail::LayerKind::conv) continue;  // covered by the image step above
-        const int rows = l.out / l.groups, cols = l.in / l.groups;
+        const int rows = std::min(l.out / l.groups, max_rows), cols = l.in / l.groups;
         std::vector<float> wt(static_cast<std::size_t>(rows) * cols), bias(rows),
             x(static_cast<std::size_t>(batch) * cols);
         for (auto& v : wt) v = nd(gen) / std::sqrt(static_cast<float>(cols));
         for (auto& v : bias) v = nd(gen) * 0.1f;
         for (auto& v : x) v = nd(gen);
-        for (bool simd : {true, false}) {
-            const detail::PackedMatrix m(wt.data(), rows, cols, cols, bias.data(), Precision::fp32, simd);
-            std::vector<std::uint32_t> words(static_cast<std::size_t>(batch) * m.ksteps());
-            std::vector<float> scales(static_cast<std::size_t>(batch) * m.scale_stride()),
-                y(static_cast<std::size_t>(batch) * rows);
-            m.prepare(x.data(), cols, batch, words.data(), m.ksteps(), scales.data());
-            m.multiply(words.data(), m.ksteps(), scales.data(), batch, y.data(), rows);
-            std::vector<double> ref(y.size());
-            for (int b = 0; b < batch; ++b)
-                for (int r = 0; r < rows; ++r) {
-                    double acc = bias[r];
-                    for (int c = 0; c < cols; ++c)
-                        acc += static_cast<double>(wt[static_cast<std::size_t>(r) * cols + c]) * x[b * cols + c];
-                    ref[b * rows + r] = acc;
-                }
-            EXPECT_LT(normalised_error(y, ref, y.size()), 1e-6)
-                << l.name << " [" << rows << " x " << cols << "] " << (simd ? "simd" : "portable");
+        std::vector<double> ref(static_cast<std::size_t>(batch) * rows);
+        for (int b = 0; b < batch; ++b)
+            for (int r = 0; r < rows; ++r) {
+                double acc = bias[r];
+                for (int c = 0; c < cols; ++c)
+                    acc += static_cast<double>(wt[static_cast<std::size_t>(r) * cols + c]) * x[b * cols + c];
+                ref[b * rows + r] = acc;
+            }
+        for (auto [p, limit] : {std::pair{Precision::fp32, 1e-6}, std::pair{Precision::bf16, 1e-2},
+                                std::pair{Precision::int8, 3e-2}}) {
+            if (!runs_here(path, p)) continue;
+            const std::string what = l.name + " [" + std::to_string(rows) + " x " + std::to_string(cols) + "] " +
+                                     to_string(p) + " " + to_string(path);
+            const LayerProduct got = product(wt, rows, cols, bias, x, batch, p, path);
+            EXPECT_LT(normalised_error(got.y, ref, got.y.size()), limit) << what;
+            if (path == SimdPath::portable || p == Precision::fp32) continue;
+            const LayerProduct plain = product(wt, rows, cols, bias, x, batch, p, SimdPath::portable);
+            EXPECT_EQ(got.words, plain.words) << what;
+            EXPECT_EQ(got.scales, plain.scales) << what;
+            EXPECT_LT(normalised_error(got.y, plain.y, got.y.size()), 1e-6) << what;
         }
     }
 }
 
 INSTANTIATE_TEST_SUITE_P(Presets, ReferenceLayers,
-                         ::testing::Values("tiny", "size1m", "size12m", "size25m", "size50m"));
+                         ::testing::Combine(::testing::ValuesIn(preset_names()), ::testing::ValuesIn(all_paths())),
+                         [](const auto& p) { return std::get<0>(p.param) + "_" + to_string(std::get<1>(p.param)); });
 
 }  // namespace
 }  // namespace i2a::controller::test

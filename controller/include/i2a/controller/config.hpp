@@ -8,6 +8,7 @@
 //     weights: model.safetensors # relative to the YAML file; omitted: seeded random initialisation
 //     init_seed: 7               # seed of the random initialisation when no weights file is given
 //     precision: int8            # fp32 | bf16 | int8
+//     simd: auto                 # auto | portable | avx2 | avx512 (auto: I2A_SIMD, else the fastest available)
 //     temperature: 0.8
 //     stop_threshold: 0.5
 //     strict: false

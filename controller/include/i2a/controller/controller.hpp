@@ -11,6 +11,7 @@
 #include <memory>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "i2a/controller/hparams.hpp"
 #include "i2a/controller/types.hpp"
@@ -28,17 +29,43 @@ const char* to_string(Precision precision) noexcept;
 /// Parses "fp32", "bf16" or "int8"; throws i2a::ConfigError (key "precision") otherwise.
 Precision parse_precision(std::string_view text);
 
+/// Which kernels run a model's matrix products and element-wise passes.
+///
+/// - portable: C++ loops and Eigen, any processor;
+/// - avx2: AVX2 + FMA (the vector part of x86-64-v3): bf16 weights widened to fp32 in registers, int8 through
+///   VPMADDUBSW/VPMADDWD;
+/// - avx512: AVX-512 F/BW/DQ/VL, plus AVX512_BF16 for bf16 weights and AVX512_VNNI for int8 weights;
+/// - automatic: the I2A_SIMD environment variable when it is set, else the fastest path this processor runs.
+enum class SimdPath { automatic, portable, avx2, avx512 };
+
+/// "auto", "portable", "avx2" or "avx512".
+const char* to_string(SimdPath path) noexcept;
+/// Parses "auto", "portable", "avx2" or "avx512"; throws i2a::ConfigError (key "simd") otherwise.
+SimdPath parse_simd_path(std::string_view text);
+/// Whether this build and this processor can run `path` for weights of `precision` (automatic: always). When not,
+/// `why` (if given) receives the reason, e.g. "this processor lacks avx512_vnni" or "not compiled in". Thread-safe.
+bool simd_path_available(SimdPath path, Precision precision, std::string* why = nullptr);
+/// The path `automatic` resolves to for `precision`: I2A_SIMD when set, else the fastest available one. Throws
+/// i2a::ConfigError (key "I2A_SIMD") for an unknown value and i2a::Error naming the missing instructions when the
+/// processor or the build cannot run the path it names. Never returns automatic.
+SimdPath resolve_simd_path(SimdPath requested, Precision precision);
+/// The instruction-set extensions of this processor that the kernels use or test for, in a fixed order (e.g.
+/// "avx2", "fma", "avx512f", "avx512_vnni"); empty on a processor that is not x86-64. Thread-safe.
+std::vector<std::string> cpu_simd_flags();
+
 /// Options fixed when the weights are packed.
 struct ModelOptions {
     Precision precision = Precision::fp32;
-    /// Use the AVX-512 (F, BF16, VNNI) kernels when the processor has them; false forces the portable ones.
-    bool allow_simd = true;
+    /// The kernels to use. An explicit path the processor (or the build) cannot run makes Model::create throw:
+    /// there is no silent fallback.
+    SimdPath simd = SimdPath::automatic;
 };
 
 /// The parameters, packed for inference. Immutable after creation; safe to share between threads.
 class Model {
   public:
-    /// Validates `weights` against `hp` and packs them. Throws i2a::Error naming the tensor at fault.
+    /// Validates `weights` against `hp` and packs them. Throws i2a::Error naming the tensor at fault, and the errors
+    /// of resolve_simd_path(options.simd, options.precision).
     static std::shared_ptr<const Model> create(const HyperParams& hp, const Weights& weights,
                                                const ModelOptions& options = {});
     ~Model();
@@ -47,8 +74,10 @@ class Model {
 
     const HyperParams& hparams() const noexcept;
     Precision precision() const noexcept;
-    /// Name of the kernels in use, e.g. "avx512-vnni" or "portable".
+    /// Name of the kernels in use, e.g. "avx512-vnni", "avx2-fma" or "portable".
     const char* kernel_name() const noexcept;
+    /// The path the model runs on (never automatic).
+    SimdPath simd_path() const noexcept;
     /// Bytes of packed weights one step of `batch` agents reads (encoder, core, posterior, actor, stop; plus the
     /// value head when `with_value`), including padding and quantisation scales. Not the layers that read only
     /// the conditioning embedding (they run when it changes), and of the columns fed by the one-hot latents z

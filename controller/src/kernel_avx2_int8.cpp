@@ -1,0 +1,143 @@
+// int8 weights x int8 activations with exact int32 accumulation through VPMADDUBSW and VPMADDWD (compiled with
+// -mavx2 -mfma; called only when the processor has them).
+//
+// VPMADDUBSW multiplies unsigned by signed bytes and adds pairs into saturating int16. The activations arrive as
+// q + 128 (the VNNI encoding, kernel_avx512_int8.cpp); here they are turned back into q in [-127, 127] and the
+// weight's sign moves onto them (VPSIGNB), so the unsigned operand is |w| <= 127: a pair is at most
+// 2 x 127 x 127 = 32258 and never saturates. VPMADDWD by ones then sums pairs of int16 into int32 lanes, one row
+// each. The sum is exact (no offset to remove), so it equals the VNNI and portable kernels' sums.
+#include "kernel_avx2_micro.hpp"
+
+namespace i2a::controller::detail {
+namespace {
+
+// Functions, not namespace-scope constants: a dynamic initialiser would run AVX2 code at start-up on any processor.
+inline __m256i ones16() { return _mm256_set1_epi16(1); }
+inline __m256i offset8() { return _mm256_set1_epi8(static_cast<char>(0x80)); }
+
+struct OpInt8 {
+    using Acc = __m256i;
+    // A half's weights of one activation word (8 rows x 4 columns): their magnitudes and the signs to apply.
+    struct W {
+        __m256i magnitude, sign;
+    };
+    using X = __m256i;
+    // The block's activations as signed bytes q, so that the hot loop only broadcasts them.
+    struct Stage {
+        alignas(32) std::uint32_t q[kInt8Block];
+    };
+    static constexpr int kBlock = kInt8Block;
+    // Sums are exact, so the order is free; the accumulator chain is one addition per k. Registers hold R x B
+    // accumulators, B activations, a half's two weight vectors and the products in flight.
+    static constexpr int halves_per_block(int b) { return b == 1 ? 8 : b == 2 ? 4 : b == 3 ? 2 : 1; }
+    static constexpr bool activations_in_registers(int b) { return b <= 3; }
+    static int scales_per_item(int ksteps) { return int8_blocks(ksteps); }
+    static void stage(Stage& s, const std::uint32_t* x, int k0, int k1) {
+        int k = k0;
+        for (; k + 8 <= k1; k += 8) {
+            const __m256i v = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(x + k));
+            _mm256_store_si256(reinterpret_cast<__m256i*>(s.q + (k - k0)), _mm256_xor_si256(v, offset8()));
+        }
+        for (; k < k1; ++k) s.q[k - k0] = x[k] ^ 0x80808080u;
+    }
+    static X load_x(const Stage& s, const std::uint32_t*, int, int kk) {
+        return _mm256_set1_epi32(static_cast<int>(s.q[kk]));
+    }
+    static W load_w(const std::uint8_t* p) {
+        const __m256i v = _mm256_load_si256(reinterpret_cast<const __m256i*>(p));
+        return {_mm256_abs_epi8(v), v};
+    }
+    static __m256i zero() { return _mm256_setzero_si256(); }
+    static __m256i dot(__m256i acc, const W& w, __m256i x) {
+        const __m256i pairs = _mm256_maddubs_epi16(w.magnitude, _mm256_sign_epi8(x, w.sign));
+        return _mm256_add_epi32(acc, _mm256_madd_epi16(pairs, ones16()));
+    }
+    // The exact block sum times the block's activation scale, into the fp32 total.
+    static __m256 fold(__m256 total, __m256i acc, const MatView&, int, int block, int nblocks, const float* xscale,
+                       int b) {
+        return _mm256_fmadd_ps(_mm256_cvtepi32_ps(acc), _mm256_set1_ps(xscale[b * nblocks + block]), total);
+    }
+    static __m256 finish(__m256 total, const MatView& m, int row0) {
+        return _mm256_mul_ps(total, _mm256_load_ps(m.scale + row0));
+    }
+};
+
+struct LoadInt8 {
+    using Acc = __m256i;
+    static constexpr int kBytes = 1;
+    static __m256i zero() { return _mm256_setzero_si256(); }
+    static __m256i row8(const std::uint8_t* col, int r) {
+        return _mm256_cvtepi8_epi32(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(col + r)));
+    }
+    static __m256i add(__m256i a, __m256i b) { return _mm256_add_epi32(a, b); }
+    // The exact integer sum times the row's scale.
+    static __m256 finish(__m256i acc, const ColumnsView& c, int r) {
+        return _mm256_mul_ps(_mm256_cvtepi32_ps(acc), _mm256_load_ps(c.scale + r));
+    }
+};
+
+inline float reduce_max(__m256 v) {
+    __m128 m = _mm_max_ps(_mm256_castps256_ps128(v), _mm256_extractf128_ps(v, 1));
+    m = _mm_max_ps(m, _mm_movehl_ps(m, m));
+    m = _mm_max_ss(m, _mm_movehdup_ps(m));
+    return _mm_cvtss_f32(m);
+}
+
+inline __m256 abs_ps(__m256 v) { return _mm256_andnot_ps(_mm256_set1_ps(-0.0f), v); }
+
+// Columns [c, c + 32) of `src` (masked loads beyond `cols` read zeros) times `inv`, rounded to nearest even
+// (VCVTPS2DQ under the default rounding mode, as std::nearbyint), saturated to int8 and offset by 128: 32 bytes.
+inline __m256i quantise32(const float* src, int c, int cols, __m256 inv) {
+    __m256i q[4];
+    for (int i = 0; i < 4; ++i) {
+        const __m256 v = _mm256_maskload_ps(src + c + 8 * i, tail_mask8(cols - c - 8 * i));
+        q[i] = _mm256_cvtps_epi32(_mm256_mul_ps(v, inv));
+    }
+    // packs works within 128-bit lanes: the permute restores the column order.
+    const __m256i w16 = _mm256_packs_epi32(q[0], q[1]), x16 = _mm256_packs_epi32(q[2], q[3]);
+    const __m256i b8 = _mm256_packs_epi16(w16, x16);
+    return _mm256_xor_si256(_mm256_permutevar8x32_epi32(b8, _mm256_setr_epi32(0, 4, 1, 5, 2, 6, 3, 7)), offset8());
+}
+
+}  // namespace
+
+void matmul_int8_avx2(const MatView& w, const std::uint32_t* x, std::size_t xs, const float* xscale, int batch,
+                      float* y, std::size_t ys, const float* add, std::size_t as) {
+    matmul_driver<OpInt8>(w, x, xs, xscale, batch, y, ys, add, as);
+}
+
+void gather_int8_avx2(const ColumnsView& c, const std::int32_t* idx, std::size_t is, int count, int batch,
+                      const float* base, std::size_t bs, float* y, std::size_t ys) {
+    gather_driver<LoadInt8>(c, idx, is, count, batch, base, bs, y, ys);
+}
+
+void prepare_int8_avx2(const float* in, std::size_t in_stride, int cols, int batch, std::uint32_t* x, std::size_t xs,
+                       int ksteps, float* xscale) {
+    const int nblocks = int8_blocks(ksteps);
+    for (int b = 0; b < batch; ++b) {
+        const float* src = in + b * in_stride;
+        auto* dst = reinterpret_cast<std::uint8_t*>(x + b * xs);
+        for (int j = 0; j < nblocks; ++j) {
+            const auto [c0, c1, e1] = int8_span(j, cols, ksteps);
+            __m256 vmax = _mm256_setzero_ps();
+            for (int c = c0; c < c1; c += 8) {
+                vmax = _mm256_max_ps(vmax, abs_ps(_mm256_maskload_ps(src + c, tail_mask8(c1 - c))));
+            }
+            const float amax = reduce_max(vmax);
+            const float scale = int8_scale(amax);
+            const __m256 inv = _mm256_set1_ps(1.0f / scale);
+            xscale[b * nblocks + j] = scale;
+            for (int c = c0; c < e1; c += 32) {
+                const __m256i u = quantise32(src, c, c1, inv);
+                if (e1 - c >= 32) {
+                    _mm256_storeu_si256(reinterpret_cast<__m256i*>(dst + c), u);
+                } else {
+                    // e1 - c is a multiple of 4 (whole words): store those words.
+                    _mm256_maskstore_epi32(reinterpret_cast<int*>(dst + c), tail_mask8((e1 - c) / 4), u);
+                }
+            }
+        }
+    }
+}
+
+}  // namespace i2a::controller::detail

@@ -1,0 +1,218 @@
+// The AVX2 register-blocked kernel shared by the per-precision AVX2 translation units (compiled with -mavx2
+// -mfma). The packed layout is the AVX-512 one (kernel_api.hpp): a 64-byte weight vector holds 16 rows, which an
+// AVX2 register sees as two halves of 8 rows. The unit of blocking is therefore the half: half h is rows
+// [8h, 8h + 8), bytes [(h & 1) * 32, +32) of each vector of panel h / 2.
+//
+// Each TU defines an Op: how a half's weights (Op::W) meet an activation (Op::X) into an accumulator, how a block's
+// activations are staged (Op::stage), and how the accumulator becomes 8 floats. Everything here has internal
+// linkage, and no C++ standard header is included: no symbol is shared between TUs compiled with different
+// instruction sets.
+#pragma once
+
+#include <immintrin.h>
+
+#include "kernel_api.hpp"
+
+namespace i2a::controller::detail {
+namespace {
+
+// Software prefetch distance in each panel stream, and from which batch on (as in the AVX-512 kernel: for few items
+// the hardware prefetcher alone keeps up with the stream, for many the compute-heavy loop needs help).
+constexpr int kPrefetchBytes = 4096;
+constexpr int kPrefetchMinBatch = 3;
+
+inline __m256i tail_mask8(int left) {
+    const __m256i lane = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
+    return _mm256_cmpgt_epi32(_mm256_set1_epi32(left), lane);
+}
+
+// R halves x B items of accumulators over all k. Two loop forms:
+// - XReg (few items): each activation is staged once per k in a register and meets the R weight halves;
+// - otherwise (R = 1, many items): the half's weights are loaded once per k and meet each item's activation, loaded
+//   where it is used.
+// The k range is cut into Op::kBlock blocks whose partial sums are folded into fp32 totals; every form adds the
+// products of a row in the same order, so results do not depend on how many items share the pass.
+template <class Op, int R, int B, bool XReg>
+inline void micro(const MatView& w, int half0, const std::uint32_t* x, std::size_t xs, const float* xscale, float* y,
+                  std::size_t ys, const float* add, std::size_t as) {
+    static_assert(XReg || R == 1, "weight-stationary blocks hold one half");
+    alignas(32) float total[R][B][8];
+#pragma GCC unroll 16
+    for (int r = 0; r < R; ++r)
+#pragma GCC unroll 8
+        for (int b = 0; b < B; ++b) _mm256_store_ps(total[r][b], _mm256_setzero_ps());
+    const std::size_t pstride = static_cast<std::size_t>(w.ksteps) * 64;
+    const std::uint8_t* half_base[R];
+#pragma GCC unroll 16
+    for (int r = 0; r < R; ++r) {
+        const int h = half0 + r;
+        half_base[r] = w.data + static_cast<std::size_t>(h >> 1) * pstride + (h & 1) * 32;
+    }
+    // The panels this block's halves lie in.
+    constexpr int kMaxPanels = R / 2 + 1;
+    const int panels = ((half0 + R - 1) >> 1) - (half0 >> 1) + 1;
+    const std::uint8_t* panel0 = w.data + static_cast<std::size_t>(half0 >> 1) * pstride;
+    const int nblocks = (w.ksteps + Op::kBlock - 1) / Op::kBlock;
+    typename Op::Stage stage[B];
+    for (int j = 0; j < nblocks; ++j) {
+        const int k0 = j * Op::kBlock;
+        const int k1 = k0 + Op::kBlock < w.ksteps ? k0 + Op::kBlock : w.ksteps;
+#pragma GCC unroll 8
+        for (int b = 0; b < B; ++b) Op::stage(stage[b], x + b * xs, k0, k1);
+        typename Op::Acc acc[R][B];
+#pragma GCC unroll 16
+        for (int r = 0; r < R; ++r)
+#pragma GCC unroll 8
+            for (int b = 0; b < B; ++b) acc[r][b] = Op::zero();
+        for (int k = k0; k < k1; ++k) {
+            const int kk = k - k0;
+            if constexpr (B >= kPrefetchMinBatch) {
+                // kPrefetchBytes ahead in each panel's stream; near a panel's end, that far into the same panel of the
+                // next block (the panels of this block are read side by side, then the next ones).
+                const std::size_t ahead = static_cast<std::size_t>(k) * 64 + kPrefetchBytes;
+                const std::uint8_t* pf = panel0 + ahead + (ahead >= pstride ? (panels - 1) * pstride : 0);
+#pragma GCC unroll 16
+                for (int p = 0; p < kMaxPanels; ++p) {
+                    if (p < panels) _mm_prefetch(reinterpret_cast<const char*>(pf + p * pstride), _MM_HINT_T0);
+                }
+            }
+            if constexpr (XReg) {
+                typename Op::X xv[B];
+#pragma GCC unroll 8
+                for (int b = 0; b < B; ++b) xv[b] = Op::load_x(stage[b], x + b * xs, k, kk);
+#pragma GCC unroll 16
+                for (int r = 0; r < R; ++r) {
+                    const typename Op::W wv = Op::load_w(half_base[r] + static_cast<std::size_t>(k) * 64);
+#pragma GCC unroll 8
+                    for (int b = 0; b < B; ++b) acc[r][b] = Op::dot(acc[r][b], wv, xv[b]);
+                }
+            } else {
+                const typename Op::W wv = Op::load_w(half_base[0] + static_cast<std::size_t>(k) * 64);
+#pragma GCC unroll 8
+                for (int b = 0; b < B; ++b) acc[0][b] = Op::dot(acc[0][b], wv, Op::load_x(stage[b], x + b * xs, k, kk));
+            }
+        }
+        // The totals are read only after the block's products (see the AVX-512 kernel: otherwise GCC keeps them in
+        // registers around the hot loop and spills accumulators).
+        __asm__ volatile("" : : "r"(&total[0][0][0]) : "memory");
+#pragma GCC unroll 16
+        for (int r = 0; r < R; ++r)
+#pragma GCC unroll 8
+            for (int b = 0; b < B; ++b) {
+                _mm256_store_ps(total[r][b], Op::fold(_mm256_load_ps(total[r][b]), acc[r][b], w, half0 + r, j, nblocks,
+                                                      xscale, b));
+            }
+        __asm__ volatile("" : : "r"(&total[0][0][0]) : "memory");
+    }
+#pragma GCC unroll 16
+    for (int r = 0; r < R; ++r) {
+        const int row0 = (half0 + r) * 8;
+        const int left = w.rows - row0;
+        const __m256 bias = _mm256_load_ps(w.bias + row0);
+#pragma GCC unroll 8
+        for (int b = 0; b < B; ++b) {
+            __m256 v = _mm256_add_ps(Op::finish(_mm256_load_ps(total[r][b]), w, row0), bias);
+            if (left >= 8) {
+                if (add != nullptr) v = _mm256_add_ps(v, _mm256_loadu_ps(add + b * as + row0));
+                _mm256_storeu_ps(y + b * ys + row0, v);
+            } else {
+                const __m256i m = tail_mask8(left);
+                if (add != nullptr) v = _mm256_add_ps(v, _mm256_maskload_ps(add + b * as + row0, m));
+                _mm256_maskstore_ps(y + b * ys + row0, m, v);
+            }
+        }
+    }
+}
+
+// Halves [h_begin, h_end) for B items: blocks of Op's R(B) halves first, then smaller ones for the remainder.
+template <class Op, int B>
+inline void halves_loop(const MatView& w, int h_begin, int h_end, const std::uint32_t* x, std::size_t xs,
+                        const float* xscale, float* y, std::size_t ys, const float* add, std::size_t as) {
+    constexpr int R = Op::halves_per_block(B);
+    constexpr bool XReg = R > 1 || Op::activations_in_registers(B);
+    int h = h_begin;
+    for (; h + R <= h_end; h += R) micro<Op, R, B, XReg>(w, h, x, xs, xscale, y, ys, add, as);
+    if constexpr (R > 4) {
+        for (; h + 4 <= h_end; h += 4) micro<Op, 4, B, true>(w, h, x, xs, xscale, y, ys, add, as);
+    }
+    if constexpr (R > 2) {
+        for (; h + 2 <= h_end; h += 2) micro<Op, 2, B, true>(w, h, x, xs, xscale, y, ys, add, as);
+    }
+    if constexpr (R > 1) {
+        for (; h < h_end; ++h) micro<Op, 1, B, true>(w, h, x, xs, xscale, y, ys, add, as);
+    }
+}
+
+template <class Op>
+inline void chunk(const MatView& w, int h_begin, int h_end, const std::uint32_t* x, std::size_t xs, const float* xscale,
+                  int batch, float* y, std::size_t ys, const float* add, std::size_t as) {
+    using Fn = void (*)(const MatView&, int, int, const std::uint32_t*, std::size_t, const float*, float*, std::size_t,
+                        const float*, std::size_t);
+    static constexpr Fn loops[8] = {&halves_loop<Op, 1>, &halves_loop<Op, 2>, &halves_loop<Op, 3>,
+                                    &halves_loop<Op, 4>, &halves_loop<Op, 5>, &halves_loop<Op, 6>,
+                                    &halves_loop<Op, 7>, &halves_loop<Op, 8>};
+    const int b = batch < 1 ? 1 : (batch > 8 ? 8 : batch);
+    loops[b - 1](w, h_begin, h_end, x, xs, xscale, y, ys, add, as);
+}
+
+// Up to 8 items: one pass over the weights. More: for each pair of panels (4 halves, 32 rows, small enough to stay
+// in L1/L2) every chunk of 8 items, so the weights still come from memory once.
+template <class Op>
+inline void matmul_driver(const MatView& w, const std::uint32_t* x, std::size_t xs, const float* xscale, int batch,
+                          float* y, std::size_t ys, const float* add, std::size_t as) {
+    // Halves that hold rows: the last panel's second half is skipped when the rows end in its first.
+    const int halves = (w.rows + 7) / 8;
+    if (batch <= 8) {
+        chunk<Op>(w, 0, halves, x, xs, xscale, batch, y, ys, add, as);
+        return;
+    }
+    for (int h = 0; h < halves; h += 4) {
+        const int h_end = h + 4 < halves ? h + 4 : halves;
+        for (int b = 0; b < batch; b += 8) {
+            const int n = batch - b < 8 ? batch - b : 8;
+            const float* sc = xscale ? xscale + static_cast<std::size_t>(b) * Op::scales_per_item(w.ksteps) : nullptr;
+            chunk<Op>(w, h, h_end, x + b * xs, xs, sc, n, y + b * ys, ys, add ? add + b * as : nullptr, as);
+        }
+    }
+}
+
+// One-hot columns: Load::row8(column, r) widens 8 weights of a column to fp32 (fp32, bf16) or int32 (int8), Load
+// accumulates them (exactly, for int8) and Load::finish turns 8 sums into floats. Up to 12 vectors of rows at a
+// time, so that each chosen column is read as one contiguous run.
+template <class Load>
+inline void gather_driver(const ColumnsView& c, const std::int32_t* idx, std::size_t is, int count, int batch,
+                          const float* base, std::size_t bs, float* y, std::size_t ys) {
+    constexpr int kVectors = 12;
+    for (int b = 0; b < batch; ++b) {
+        const std::int32_t* ib = idx + b * is;
+        for (int r0 = 0; r0 < c.rows; r0 += 8 * kVectors) {
+            const int vectors = (c.rows - r0 + 7) / 8 < kVectors ? (c.rows - r0 + 7) / 8 : kVectors;
+            typename Load::Acc acc[kVectors];
+#pragma GCC unroll 12
+            for (int v = 0; v < kVectors; ++v) acc[v] = Load::zero();
+            for (int s = 0; s < count; ++s) {
+                if (ib[s] < 0) continue;
+                const std::uint8_t* col = c.data + static_cast<std::size_t>(ib[s]) * c.padded_rows * Load::kBytes;
+#pragma GCC unroll 12
+                for (int v = 0; v < kVectors; ++v) {
+                    if (v < vectors) acc[v] = Load::add(acc[v], Load::row8(col, r0 + 8 * v));
+                }
+            }
+#pragma GCC unroll 12
+            for (int v = 0; v < kVectors; ++v) {
+                if (v >= vectors) break;
+                const int r = r0 + 8 * v;
+                const __m256 sum = Load::finish(acc[v], c, r);
+                if (c.rows - r >= 8) {
+                    _mm256_storeu_ps(y + b * ys + r, _mm256_add_ps(_mm256_loadu_ps(base + b * bs + r), sum));
+                } else {
+                    const __m256i m = tail_mask8(c.rows - r);
+                    _mm256_maskstore_ps(y + b * ys + r, m, _mm256_add_ps(_mm256_maskload_ps(base + b * bs + r, m), sum));
+                }
+            }
+        }
+    }
+}
+
+}  // namespace
+}  // namespace i2a::controller::detail
