@@ -11,23 +11,21 @@ inline __m256i high_halves() { return _mm256_set1_epi32(static_cast<int>(0xffff0
 
 struct OpBf16 {
     using Acc = __m256;
-    // A half's weights of one activation word: the even and the odd column of each row's pair, as fp32.
-    struct W {
-        __m256 even, odd;
-    };
-    struct X {
-        __m256 even, odd;
-    };
+    using W = __m256;  // one column of a half's pairs, widened
+    using X = __m256;  // one column of an item's pair, widened and broadcast
     // The block's activations widened once into floats, so that the hot loop only broadcasts them.
     struct Stage {
         alignas(32) float even[kAccumulateBlock];
         alignas(32) float odd[kAccumulateBlock];
     };
     static constexpr int kBlock = kAccumulateBlock;
-    // Two dependent FMAs per k and accumulator (one per column of the pair): R x B >= 8 keeps both pipes busy;
-    // registers hold R x B accumulators, 2 B broadcasts and one widened half.
-    static constexpr int halves_per_block(int b) { return b == 1 ? 8 : b == 2 ? 4 : b == 3 ? 2 : 1; }
-    static constexpr bool activations_in_registers(int b) { return b <= 3; }
+    // Each word is two substeps (its even column, then its odd one), each one FMA per accumulator. Blocks: one item
+    // with 8 halves (each half loaded and widened once per word); more items with few halves (each column's widened
+    // halves live while every item of the pass meets them).
+    static constexpr int kSubsteps = 2;
+    static constexpr int halves_per_block(int b) { return b == 1 ? 8 : b == 2 ? 4 : b == 3 ? 3 : 2; }
+    static constexpr int items_per_pass(int b) { return b <= 5 ? b : b == 6 ? 3 : 4; }
+    static constexpr int kWRegs = 1, kXRegs = 1;  // registers of one weight half, of one item's activation
     static int scales_per_item(int) { return 0; }
     static void stage(Stage& s, const std::uint32_t* x, int k0, int k1) {
         int k = k0;
@@ -42,16 +40,20 @@ struct OpBf16 {
             s.odd[k - k0] = _mm256_cvtss_f32(_mm256_castsi256_ps(_mm256_and_si256(v, high_halves())));
         }
     }
-    static X load_x(const Stage& s, const std::uint32_t*, int, int kk) {
-        return {_mm256_broadcast_ss(s.even + kk), _mm256_broadcast_ss(s.odd + kk)};
+    static __m256 load_x(const Stage& s, const std::uint32_t*, int, int kk, int sub) {
+        return _mm256_broadcast_ss(sub == 0 ? s.even + kk : s.odd + kk);
     }
-    static W load_w(const std::uint8_t* p) {
+    static __m256 load_w(const std::uint8_t* p, int sub) {
         const __m256i v = _mm256_load_si256(reinterpret_cast<const __m256i*>(p));
-        return {_mm256_castsi256_ps(_mm256_slli_epi32(v, 16)), _mm256_castsi256_ps(_mm256_and_si256(v, high_halves()))};
+        return _mm256_castsi256_ps(sub == 0 ? _mm256_slli_epi32(v, 16) : _mm256_and_si256(v, high_halves()));
     }
     static __m256 zero() { return _mm256_setzero_ps(); }
-    static __m256 dot(__m256 acc, const W& w, const X& x) {
-        return _mm256_fmadd_ps(w.odd, x.odd, _mm256_fmadd_ps(w.even, x.even, acc));
+    // acc + w x in place (inline asm: with the intrinsic, GCC 12 picks FMA forms that overwrite a weight or
+    // broadcast register it still needs, then copies and spills). The even column, then the odd one: the same order
+    // for every register block.
+    static __m256 dot(__m256 acc, __m256 w, __m256 x) {
+        __asm__("vfmadd231ps %[w], %[x], %[acc]" : [acc] "+x"(acc) : [w] "x"(w), [x] "x"(x));
+        return acc;
     }
     static __m256 fold(__m256 total, __m256 acc, const MatView&, int, int, int, const float*, int) {
         return _mm256_add_ps(total, acc);

@@ -11,18 +11,28 @@ struct OpF32 {
     using X = __m256;
     struct Stage {};  // the activation words are the floats themselves
     static constexpr int kBlock = kAccumulateBlock;
-    // Accumulators R x B (one FMA each per k, latency ~4 on two pipes: 8 or more in flight) plus B broadcasts within
-    // the 16 registers; from 6 items on, one half with the activations loaded where they are used.
-    static constexpr int halves_per_block(int b) { return b == 1 ? 8 : b == 2 ? 4 : b == 3 ? 4 : b <= 5 ? 2 : 1; }
-    static constexpr bool activations_in_registers(int b) { return b <= 5; }
+    // Accumulators: one FMA each per k (latency ~4 on two pipes), so 8 or more in flight; with the live activations
+    // or weight halves (whichever are fewer) they fit in the 16 registers. From 4 items on, blocks of 2 halves and
+    // passes of up to 5 items (batches of 6-8 in passes of 3-4: the block's weights come from L1 for the later passes).
+    // Measured on Zen 5 (2048 x 768, thread CPU time): 8 items reach 44 GMAC/s of a 49 GMAC/s FMA peak; blocks of 3
+    // halves with 12 accumulators were slower (GCC then spills accumulators).
+    static constexpr int halves_per_block(int b) { return b == 1 ? 8 : b == 2 ? 6 : b == 3 ? 4 : 2; }
+    static constexpr int items_per_pass(int b) { return b <= 5 ? b : b == 6 ? 3 : 4; }
+    static constexpr int kWRegs = 1, kXRegs = 1;  // registers of one weight half, of one item's activation
     static int scales_per_item(int) { return 0; }
     static void stage(Stage&, const std::uint32_t*, int, int) {}
-    static __m256 load_x(const Stage&, const std::uint32_t* x, int k, int) {
+    static constexpr int kSubsteps = 1;
+    static __m256 load_x(const Stage&, const std::uint32_t* x, int k, int, int) {
         return _mm256_broadcast_ss(reinterpret_cast<const float*>(x + k));
     }
-    static __m256 load_w(const std::uint8_t* p) { return _mm256_load_ps(reinterpret_cast<const float*>(p)); }
+    static __m256 load_w(const std::uint8_t* p, int) { return _mm256_load_ps(reinterpret_cast<const float*>(p)); }
     static __m256 zero() { return _mm256_setzero_ps(); }
-    static __m256 dot(__m256 acc, __m256 w, __m256 x) { return _mm256_fmadd_ps(w, x, acc); }
+    // acc + w x in place (inline asm: with the intrinsic, GCC 12 picks FMA forms that overwrite a weight or
+    // broadcast register it still needs, then copies and spills).
+    static __m256 dot(__m256 acc, __m256 w, __m256 x) {
+        __asm__("vfmadd231ps %[w], %[x], %[acc]" : [acc] "+x"(acc) : [w] "x"(w), [x] "x"(x));
+        return acc;
+    }
     static __m256 fold(__m256 total, __m256 acc, const MatView&, int, int, int, const float*, int) {
         return _mm256_add_ps(total, acc);
     }

@@ -2,10 +2,10 @@
 // -mavx2 -mfma; called only when the processor has them).
 //
 // VPMADDUBSW multiplies unsigned by signed bytes and adds pairs into saturating int16. The activations arrive as
-// q + 128 (the VNNI encoding, kernel_avx512_int8.cpp); here they are turned back into q in [-127, 127] and the
-// weight's sign moves onto them (VPSIGNB), so the unsigned operand is |w| <= 127: a pair is at most
-// 2 x 127 x 127 = 32258 and never saturates. VPMADDWD by ones then sums pairs of int16 into int32 lanes, one row
-// each. The sum is exact (no offset to remove), so it equals the VNNI and portable kernels' sums.
+// q + 128 (the VNNI encoding, kernel_avx512_int8.cpp); here they are turned back into q in [-127, 127], the unsigned
+// operand is |q| and the activation's sign moves onto the weight (VPSIGNB), so a pair is at most 2 x 127 x 127 =
+// 32258 and never saturates. VPMADDWD by ones then sums pairs of int16 into int32 lanes, one row each. The sum is
+// exact (no offset to remove), so it equals the VNNI and portable kernels' sums.
 #include "kernel_avx2_micro.hpp"
 
 namespace i2a::controller::detail {
@@ -17,40 +17,52 @@ inline __m256i offset8() { return _mm256_set1_epi8(static_cast<char>(0x80)); }
 
 struct OpInt8 {
     using Acc = __m256i;
-    // A half's weights of one activation word (8 rows x 4 columns): their magnitudes and the signs to apply.
-    struct W {
-        __m256i magnitude, sign;
+    using W = __m256i;  // a half's weights of one activation word: 8 rows x 4 columns
+    // An item's activation word, broadcast: its magnitudes |q| (the unsigned operand) and q (whose signs VPSIGNB moves
+    // onto the weights).
+    struct X {
+        __m256i magnitude, value;
     };
-    using X = __m256i;
-    // The block's activations as signed bytes q, so that the hot loop only broadcasts them.
+    // The block's activations as signed bytes q and as |q|, so that the hot loop only broadcasts them.
     struct Stage {
         alignas(32) std::uint32_t q[kInt8Block];
+        alignas(32) std::uint32_t magnitude[kInt8Block];
     };
     static constexpr int kBlock = kInt8Block;
-    // Sums are exact, so the order is free; the accumulator chain is one addition per k. Registers hold R x B
-    // accumulators, B activations, a half's two weight vectors and the products in flight.
-    static constexpr int halves_per_block(int b) { return b == 1 ? 8 : b == 2 ? 4 : b == 3 ? 2 : 1; }
-    static constexpr bool activations_in_registers(int b) { return b <= 3; }
+    // Sums are exact, so the order is free; the accumulator chain is one addition per k. Registers hold the
+    // accumulators, the live activations (two vectors each) or weight halves, the products in flight and the ones.
+    // From 3 items on, blocks of 2 halves and passes of up to 4 items (measured on Zen 5: 8 items at 72 GMAC/s of the
+    // sequence's 80 GMAC/s peak, against 56 with one half and 8 items per pass).
+    static constexpr int halves_per_block(int b) { return b == 1 ? 8 : b == 2 ? 3 : 2; }
+    static constexpr int items_per_pass(int b) { return b <= 4 ? b : b <= 6 ? 3 : 4; }
+    static constexpr int kWRegs = 1, kXRegs = 2;  // registers of one weight half, of one item's activation
     static int scales_per_item(int ksteps) { return int8_blocks(ksteps); }
     static void stage(Stage& s, const std::uint32_t* x, int k0, int k1) {
         int k = k0;
         for (; k + 8 <= k1; k += 8) {
-            const __m256i v = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(x + k));
-            _mm256_store_si256(reinterpret_cast<__m256i*>(s.q + (k - k0)), _mm256_xor_si256(v, offset8()));
+            const __m256i q = _mm256_xor_si256(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(x + k)), offset8());
+            _mm256_store_si256(reinterpret_cast<__m256i*>(s.q + (k - k0)), q);
+            _mm256_store_si256(reinterpret_cast<__m256i*>(s.magnitude + (k - k0)), _mm256_abs_epi8(q));
         }
-        for (; k < k1; ++k) s.q[k - k0] = x[k] ^ 0x80808080u;
+        for (; k < k1; ++k) {
+            const __m256i q = _mm256_set1_epi32(static_cast<int>(x[k] ^ 0x80808080u));
+            s.q[k - k0] = static_cast<std::uint32_t>(_mm256_cvtsi256_si32(q));
+            s.magnitude[k - k0] = static_cast<std::uint32_t>(_mm256_cvtsi256_si32(_mm256_abs_epi8(q)));
+        }
     }
-    static X load_x(const Stage& s, const std::uint32_t*, int, int kk) {
-        return _mm256_set1_epi32(static_cast<int>(s.q[kk]));
+    static constexpr int kSubsteps = 1;
+    static X load_x(const Stage& s, const std::uint32_t*, int, int kk, int) {
+        return {_mm256_set1_epi32(static_cast<int>(s.magnitude[kk])), _mm256_set1_epi32(static_cast<int>(s.q[kk]))};
     }
-    static W load_w(const std::uint8_t* p) {
-        const __m256i v = _mm256_load_si256(reinterpret_cast<const __m256i*>(p));
-        return {_mm256_abs_epi8(v), v};
-    }
+    static W load_w(const std::uint8_t* p, int) { return _mm256_load_si256(reinterpret_cast<const __m256i*>(p)); }
     static __m256i zero() { return _mm256_setzero_si256(); }
-    static __m256i dot(__m256i acc, const W& w, __m256i x) {
-        const __m256i pairs = _mm256_maddubs_epi16(w.magnitude, _mm256_sign_epi8(x, w.sign));
-        return _mm256_add_epi32(acc, _mm256_madd_epi16(pairs, ones16()));
+    // |q| x (w with q's sign) = q x w, pairs summed into int16 (at most 2 x 127 x 127), then pairs of those into int32.
+    // The addition is inline asm so that it updates the accumulator in place: with the intrinsic GCC 12 adds into a
+    // temporary, copies it back and runs out of registers (spilling accumulators) at 8 items.
+    static __m256i dot(__m256i acc, __m256i w, const X& x) {
+        const __m256i pairs = _mm256_madd_epi16(_mm256_maddubs_epi16(x.magnitude, _mm256_sign_epi8(w, x.value)), ones16());
+        __asm__("vpaddd %[p], %[acc], %[acc]" : [acc] "+x"(acc) : [p] "x"(pairs));
+        return acc;
     }
     // The exact block sum times the block's activation scale, into the fp32 total.
     static __m256 fold(__m256 total, __m256i acc, const MatView&, int, int block, int nblocks, const float* xscale,

@@ -26,83 +26,129 @@ inline __m256i tail_mask8(int left) {
     return _mm256_cmpgt_epi32(_mm256_set1_epi32(left), lane);
 }
 
-// R halves x B items of accumulators over all k. Two loop forms:
-// - XReg (few items): each activation is staged once per k in a register and meets the R weight halves;
-// - otherwise (R = 1, many items): the half's weights are loaded once per k and meet each item's activation, loaded
-//   where it is used.
-// The k range is cut into Op::kBlock blocks whose partial sums are folded into fp32 totals; every form adds the
-// products of a row in the same order, so results do not depend on how many items share the pass.
-template <class Op, int R, int B, bool XReg>
-inline void micro(const MatView& w, int half0, const std::uint32_t* x, std::size_t xs, const float* xscale, float* y,
-                  std::size_t ys, const float* add, std::size_t as) {
-    static_assert(XReg || R == 1, "weight-stationary blocks hold one half");
+// What one block of k (Op::kBlock words) of a register block needs.
+template <class Op, int R, int B>
+struct BlockState {
+    const MatView& w;
+    const std::uint8_t* half_base[R];  // half r's bytes of the first weight vector
+    const std::uint8_t* panel0;        // the first panel the halves lie in
+    int panels;                        // how many panels they lie in
+    std::size_t pstride;
+    typename Op::Stage stage[B];
     alignas(32) float total[R][B][8];
+};
+
+// Items [First, First + N) of a register block over words [k0, k1) of block j, folded into the totals. Two loop forms:
+// - XLive: each item's activation is loaded once per k and meets the R weight halves (B activations live);
+// - WLive: each half's weights are loaded once per k and meet each item's activation in turn (R halves live).
+// Every form adds the products of a row in the same order, so results do not depend on how many items share a pass.
+template <class Op, int R, int B, int First, int N, bool WLive>
+inline void item_pass(BlockState<Op, R, B>& s, const std::uint32_t* x, std::size_t xs, int k0, int k1, int j,
+                      int nblocks, const float* xscale) {
+    typename Op::Acc acc[R][N];
 #pragma GCC unroll 16
     for (int r = 0; r < R; ++r)
 #pragma GCC unroll 8
-        for (int b = 0; b < B; ++b) _mm256_store_ps(total[r][b], _mm256_setzero_ps());
-    const std::size_t pstride = static_cast<std::size_t>(w.ksteps) * 64;
-    const std::uint8_t* half_base[R];
+        for (int b = 0; b < N; ++b) acc[r][b] = Op::zero();
+    for (int k = k0; k < k1; ++k) {
+        const int kk = k - k0;
+        if constexpr (First == 0 && B >= kPrefetchMinBatch) {
+            // kPrefetchBytes ahead in each panel's stream (once per block: later passes find the block in cache); near
+            // a panel's end, that far into the same panel of the next register block.
+            constexpr int kMaxPanels = R / 2 + 1;
+            const std::size_t ahead = static_cast<std::size_t>(k) * 64 + kPrefetchBytes;
+            const std::uint8_t* pf = s.panel0 + ahead + (ahead >= s.pstride ? (s.panels - 1) * s.pstride : 0);
+#pragma GCC unroll 16
+            for (int p = 0; p < kMaxPanels; ++p) {
+                if (p < s.panels) _mm_prefetch(reinterpret_cast<const char*>(pf + p * s.pstride), _MM_HINT_T0);
+            }
+        }
+        const std::size_t offset = static_cast<std::size_t>(k) * 64;
+        // A word may hold several columns that the Op takes one after the other (bf16: the even, then the odd one);
+        // either loop below adds them to each accumulator in that order.
+        if constexpr (WLive) {
+            // Column by column: each column's R weight halves stay live while every item meets them.
+#pragma GCC unroll 2
+            for (int sub = 0; sub < Op::kSubsteps; ++sub) {
+                typename Op::W wv[R];
+#pragma GCC unroll 16
+                for (int r = 0; r < R; ++r) wv[r] = Op::load_w(s.half_base[r] + offset, sub);
+#pragma GCC unroll 8
+                for (int b = 0; b < N; ++b) {
+                    const typename Op::X xv = Op::load_x(s.stage[First + b], x + (First + b) * xs, k, kk, sub);
+#pragma GCC unroll 16
+                    for (int r = 0; r < R; ++r) acc[r][b] = Op::dot(acc[r][b], wv[r], xv);
+                }
+            }
+        } else {
+            // Half by half: every item's columns stay live while each half's weights meet them.
+            typename Op::X xv[N][Op::kSubsteps];
+#pragma GCC unroll 8
+            for (int b = 0; b < N; ++b)
+#pragma GCC unroll 2
+                for (int sub = 0; sub < Op::kSubsteps; ++sub) {
+                    xv[b][sub] = Op::load_x(s.stage[First + b], x + (First + b) * xs, k, kk, sub);
+                }
+#pragma GCC unroll 16
+            for (int r = 0; r < R; ++r)
+#pragma GCC unroll 2
+                for (int sub = 0; sub < Op::kSubsteps; ++sub) {
+                    const typename Op::W wv = Op::load_w(s.half_base[r] + offset, sub);
+#pragma GCC unroll 8
+                    for (int b = 0; b < N; ++b) acc[r][b] = Op::dot(acc[r][b], wv, xv[b][sub]);
+                }
+        }
+    }
+    // The totals are read only after the block's products (see the AVX-512 kernel: otherwise GCC keeps them in
+    // registers around the hot loop and spills accumulators).
+    __asm__ volatile("" : : "r"(&s.total[0][0][0]) : "memory");
+#pragma GCC unroll 16
+    for (int r = 0; r < R; ++r)
+#pragma GCC unroll 8
+        for (int b = 0; b < N; ++b) {
+            float* t = s.total[r][First + b];
+            _mm256_store_ps(t, Op::fold(_mm256_load_ps(t), acc[r][b], s.w, 0, j, nblocks, xscale, First + b));
+        }
+    __asm__ volatile("" : : "r"(&s.total[0][0][0]) : "memory");
+}
+
+// Every pass of Op::kPass(B) items (the last one shorter) over one block.
+template <class Op, int R, int B, int First>
+inline void item_passes(BlockState<Op, R, B>& s, const std::uint32_t* x, std::size_t xs, int k0, int k1, int j,
+                        int nblocks, const float* xscale) {
+    constexpr int C = Op::items_per_pass(B);
+    constexpr int N = B - First < C ? B - First : C;
+    // Whichever of the weight halves and the activations take fewer registers stay live.
+    constexpr bool WLive = R * Op::kWRegs <= N * Op::kXRegs;
+    item_pass<Op, R, B, First, N, WLive>(s, x, xs, k0, k1, j, nblocks, xscale);
+    if constexpr (First + N < B) item_passes<Op, R, B, First + N>(s, x, xs, k0, k1, j, nblocks, xscale);
+}
+
+// R halves x B items over all k: per block, the items' activations are staged (Op::stage), then each pass of items
+// runs over the block (the block's weights, read from memory by the first pass, are in L1 for the others). The k range
+// is cut into Op::kBlock blocks whose partial sums are folded into fp32 totals.
+template <class Op, int R, int B>
+inline void micro(const MatView& w, int half0, const std::uint32_t* x, std::size_t xs, const float* xscale, float* y,
+                  std::size_t ys, const float* add, std::size_t as) {
+    BlockState<Op, R, B> s{w, {}, nullptr, 0, static_cast<std::size_t>(w.ksteps) * 64, {}, {}};
+#pragma GCC unroll 16
+    for (int r = 0; r < R; ++r)
+#pragma GCC unroll 8
+        for (int b = 0; b < B; ++b) _mm256_store_ps(s.total[r][b], _mm256_setzero_ps());
 #pragma GCC unroll 16
     for (int r = 0; r < R; ++r) {
         const int h = half0 + r;
-        half_base[r] = w.data + static_cast<std::size_t>(h >> 1) * pstride + (h & 1) * 32;
+        s.half_base[r] = w.data + static_cast<std::size_t>(h >> 1) * s.pstride + (h & 1) * 32;
     }
-    // The panels this block's halves lie in.
-    constexpr int kMaxPanels = R / 2 + 1;
-    const int panels = ((half0 + R - 1) >> 1) - (half0 >> 1) + 1;
-    const std::uint8_t* panel0 = w.data + static_cast<std::size_t>(half0 >> 1) * pstride;
+    s.panels = ((half0 + R - 1) >> 1) - (half0 >> 1) + 1;
+    s.panel0 = w.data + static_cast<std::size_t>(half0 >> 1) * s.pstride;
     const int nblocks = (w.ksteps + Op::kBlock - 1) / Op::kBlock;
-    typename Op::Stage stage[B];
     for (int j = 0; j < nblocks; ++j) {
         const int k0 = j * Op::kBlock;
         const int k1 = k0 + Op::kBlock < w.ksteps ? k0 + Op::kBlock : w.ksteps;
 #pragma GCC unroll 8
-        for (int b = 0; b < B; ++b) Op::stage(stage[b], x + b * xs, k0, k1);
-        typename Op::Acc acc[R][B];
-#pragma GCC unroll 16
-        for (int r = 0; r < R; ++r)
-#pragma GCC unroll 8
-            for (int b = 0; b < B; ++b) acc[r][b] = Op::zero();
-        for (int k = k0; k < k1; ++k) {
-            const int kk = k - k0;
-            if constexpr (B >= kPrefetchMinBatch) {
-                // kPrefetchBytes ahead in each panel's stream; near a panel's end, that far into the same panel of the
-                // next block (the panels of this block are read side by side, then the next ones).
-                const std::size_t ahead = static_cast<std::size_t>(k) * 64 + kPrefetchBytes;
-                const std::uint8_t* pf = panel0 + ahead + (ahead >= pstride ? (panels - 1) * pstride : 0);
-#pragma GCC unroll 16
-                for (int p = 0; p < kMaxPanels; ++p) {
-                    if (p < panels) _mm_prefetch(reinterpret_cast<const char*>(pf + p * pstride), _MM_HINT_T0);
-                }
-            }
-            if constexpr (XReg) {
-                typename Op::X xv[B];
-#pragma GCC unroll 8
-                for (int b = 0; b < B; ++b) xv[b] = Op::load_x(stage[b], x + b * xs, k, kk);
-#pragma GCC unroll 16
-                for (int r = 0; r < R; ++r) {
-                    const typename Op::W wv = Op::load_w(half_base[r] + static_cast<std::size_t>(k) * 64);
-#pragma GCC unroll 8
-                    for (int b = 0; b < B; ++b) acc[r][b] = Op::dot(acc[r][b], wv, xv[b]);
-                }
-            } else {
-                const typename Op::W wv = Op::load_w(half_base[0] + static_cast<std::size_t>(k) * 64);
-#pragma GCC unroll 8
-                for (int b = 0; b < B; ++b) acc[0][b] = Op::dot(acc[0][b], wv, Op::load_x(stage[b], x + b * xs, k, kk));
-            }
-        }
-        // The totals are read only after the block's products (see the AVX-512 kernel: otherwise GCC keeps them in
-        // registers around the hot loop and spills accumulators).
-        __asm__ volatile("" : : "r"(&total[0][0][0]) : "memory");
-#pragma GCC unroll 16
-        for (int r = 0; r < R; ++r)
-#pragma GCC unroll 8
-            for (int b = 0; b < B; ++b) {
-                _mm256_store_ps(total[r][b], Op::fold(_mm256_load_ps(total[r][b]), acc[r][b], w, half0 + r, j, nblocks,
-                                                      xscale, b));
-            }
-        __asm__ volatile("" : : "r"(&total[0][0][0]) : "memory");
+        for (int b = 0; b < B; ++b) Op::stage(s.stage[b], x + b * xs, k0, k1);
+        item_passes<Op, R, B, 0>(s, x, xs, k0, k1, j, nblocks, xscale);
     }
 #pragma GCC unroll 16
     for (int r = 0; r < R; ++r) {
@@ -111,7 +157,7 @@ inline void micro(const MatView& w, int half0, const std::uint32_t* x, std::size
         const __m256 bias = _mm256_load_ps(w.bias + row0);
 #pragma GCC unroll 8
         for (int b = 0; b < B; ++b) {
-            __m256 v = _mm256_add_ps(Op::finish(_mm256_load_ps(total[r][b]), w, row0), bias);
+            __m256 v = _mm256_add_ps(Op::finish(_mm256_load_ps(s.total[r][b]), w, row0), bias);
             if (left >= 8) {
                 if (add != nullptr) v = _mm256_add_ps(v, _mm256_loadu_ps(add + b * as + row0));
                 _mm256_storeu_ps(y + b * ys + row0, v);
@@ -129,17 +175,16 @@ template <class Op, int B>
 inline void halves_loop(const MatView& w, int h_begin, int h_end, const std::uint32_t* x, std::size_t xs,
                         const float* xscale, float* y, std::size_t ys, const float* add, std::size_t as) {
     constexpr int R = Op::halves_per_block(B);
-    constexpr bool XReg = R > 1 || Op::activations_in_registers(B);
     int h = h_begin;
-    for (; h + R <= h_end; h += R) micro<Op, R, B, XReg>(w, h, x, xs, xscale, y, ys, add, as);
+    for (; h + R <= h_end; h += R) micro<Op, R, B>(w, h, x, xs, xscale, y, ys, add, as);
     if constexpr (R > 4) {
-        for (; h + 4 <= h_end; h += 4) micro<Op, 4, B, true>(w, h, x, xs, xscale, y, ys, add, as);
+        for (; h + 4 <= h_end; h += 4) micro<Op, 4, B>(w, h, x, xs, xscale, y, ys, add, as);
     }
     if constexpr (R > 2) {
-        for (; h + 2 <= h_end; h += 2) micro<Op, 2, B, true>(w, h, x, xs, xscale, y, ys, add, as);
+        for (; h + 2 <= h_end; h += 2) micro<Op, 2, B>(w, h, x, xs, xscale, y, ys, add, as);
     }
     if constexpr (R > 1) {
-        for (; h < h_end; ++h) micro<Op, 1, B, true>(w, h, x, xs, xscale, y, ys, add, as);
+        for (; h < h_end; ++h) micro<Op, 1, B>(w, h, x, xs, xscale, y, ys, add, as);
     }
 }
 

@@ -157,6 +157,38 @@ TEST_P(Kernels, SimdMatchesPortable) {
     }
 }
 
+// Every register blocking adds a row's products in the same order: an item's outputs are bit for bit the same
+// whether it is multiplied alone or with up to 11 others (a batch must equal separate controllers exactly).
+TEST_P(Kernels, BatchDoesNotChangeAnItemsResult) {
+    const SimdPath path = GetParam();
+    I2A_REQUIRE_PATH(path, Precision::fp32);
+    std::mt19937_64 gen(8);
+    std::normal_distribution<float> nd(0.0f, 1.0f);
+    constexpr int rows = 200, cols = 301, most = 12;  // 25 halves: every block size and a masked tail
+    std::vector<float> wt(static_cast<std::size_t>(rows) * cols), bias(rows), x(static_cast<std::size_t>(most) * cols);
+    for (auto& v : wt) v = nd(gen);
+    for (auto& v : bias) v = nd(gen);
+    for (auto& v : x) v = nd(gen);
+    for (Precision p : {Precision::fp32, Precision::bf16, Precision::int8}) {
+        if (!runs_here(path, p)) continue;
+        const detail::PackedMatrix m(wt.data(), rows, cols, cols, bias.data(), p, path);
+        std::vector<std::uint32_t> words(static_cast<std::size_t>(most) * m.ksteps());
+        std::vector<float> scales(static_cast<std::size_t>(most) * m.scale_stride());
+        m.prepare(x.data(), cols, most, words.data(), m.ksteps(), scales.data());
+        std::vector<float> alone(static_cast<std::size_t>(most) * rows);
+        for (int b = 0; b < most; ++b) {
+            m.multiply(words.data() + b * m.ksteps(), m.ksteps(), scales.data() + b * m.scale_stride(), 1,
+                       alone.data() + b * rows, rows);
+        }
+        for (int batch = 2; batch <= most; ++batch) {
+            std::vector<float> y(static_cast<std::size_t>(batch) * rows);
+            m.multiply(words.data(), m.ksteps(), scales.data(), batch, y.data(), rows);
+            EXPECT_EQ(std::memcmp(y.data(), alone.data(), y.size() * sizeof(float)), 0)
+                << to_string(p) << " " << to_string(path) << " batch " << batch;
+        }
+    }
+}
+
 // The one-hot column sums (the latents' columns) of each precision: SIMD against portable, on odd row counts,
 // more than 128 rows (several chunks), absent latents (-1), a shared bias as the base, and in place.
 TEST_P(Kernels, OneHotColumnsSimdMatchesPortable) {
