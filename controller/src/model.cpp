@@ -164,13 +164,14 @@ Model::~Model() = default;
 
 std::shared_ptr<const Model> Model::create(const HyperParams& hp, const Weights& weights, const ModelOptions& options) {
     hp.validate();
+    // The kernel path first: a path this machine cannot run fails before large weights are checked and packed.
+    const SimdPath path = resolve_simd_path(options.simd, options.precision);
     weights.validate(hp);
     auto impl = std::make_unique<Impl>();
     impl->hp = hp;
     impl->options = options;
-    impl->null_embedding = copy_of(weights.at(detail::null_embedding_name()));
-    const SimdPath path = resolve_simd_path(options.simd, options.precision);
     impl->path = path;
+    impl->null_embedding = copy_of(weights.at(detail::null_embedding_name()));
     Packer pk{weights, options, path};
     int img_w = hp.image_width, img_h = hp.image_height;
     Impl& m = *impl;
