@@ -101,8 +101,10 @@ inline __m256 abs_ps(__m256 v) { return _mm256_andnot_ps(_mm256_set1_ps(-0.0f), 
 // (VCVTPS2DQ under the default rounding mode, as std::nearbyint), saturated to int8 and offset by 128: 32 bytes.
 inline __m256i quantise32(const float* src, int c, int cols, __m256 inv) {
     __m256i q[4];
+    const bool whole = c + 32 <= cols;  // the common case: plain loads, no masks to build
     for (int i = 0; i < 4; ++i) {
-        const __m256 v = _mm256_maskload_ps(src + c + 8 * i, tail_mask8(cols - c - 8 * i));
+        const __m256 v = whole ? _mm256_loadu_ps(src + c + 8 * i)
+                               : _mm256_maskload_ps(src + c + 8 * i, tail_mask8(cols - c - 8 * i));
         q[i] = _mm256_cvtps_epi32(_mm256_mul_ps(v, inv));
     }
     // packs works within 128-bit lanes: the permute restores the column order.
@@ -132,14 +134,14 @@ void prepare_int8_avx2(const float* in, std::size_t in_stride, int cols, int bat
         for (int j = 0; j < nblocks; ++j) {
             const auto [c0, c1, e1] = int8_span(j, cols, ksteps);
             __m256 vmax = _mm256_setzero_ps();
-            for (int c = c0; c < c1; c += 8) {
-                vmax = _mm256_max_ps(vmax, abs_ps(_mm256_maskload_ps(src + c, tail_mask8(c1 - c))));
-            }
+            int c = c0;
+            for (; c + 8 <= c1; c += 8) vmax = _mm256_max_ps(vmax, abs_ps(_mm256_loadu_ps(src + c)));
+            if (c < c1) vmax = _mm256_max_ps(vmax, abs_ps(_mm256_maskload_ps(src + c, tail_mask8(c1 - c))));
             const float amax = reduce_max(vmax);
             const float scale = int8_scale(amax);
             const __m256 inv = _mm256_set1_ps(1.0f / scale);
             xscale[b * nblocks + j] = scale;
-            for (int c = c0; c < e1; c += 32) {
+            for (c = c0; c < e1; c += 32) {
                 const __m256i u = quantise32(src, c, c1, inv);
                 if (e1 - c >= 32) {
                     _mm256_storeu_si256(reinterpret_cast<__m256i*>(dst + c), u);

@@ -3,8 +3,10 @@
 // AVX2 register sees as two halves of 8 rows. The unit of blocking is therefore the half: half h is rows
 // [8h, 8h + 8), bytes [(h & 1) * 32, +32) of each vector of panel h / 2.
 //
-// Each TU defines an Op: how a half's weights (Op::W) meet an activation (Op::X) into an accumulator, how a block's
-// activations are staged (Op::stage), and how the accumulator becomes 8 floats. Everything here has internal
+// Each TU defines an Op: how a half's weights (Op::W) meet an activation (Op::X) into an accumulator, in how many
+// substeps per word (Op::kSubsteps: bf16 takes a word's two columns one after the other), how a block's activations
+// are staged (Op::stage), how the accumulator becomes 8 floats, and its register blocking per batch size
+// (halves_per_block, items_per_pass, the registers one W and one X take). Everything here has internal
 // linkage, and no C++ standard header is included: no symbol is shared between TUs compiled with different
 // instruction sets.
 #pragma once
@@ -39,9 +41,10 @@ struct BlockState {
 };
 
 // Items [First, First + N) of a register block over words [k0, k1) of block j, folded into the totals. Two loop forms:
-// - XLive: each item's activation is loaded once per k and meets the R weight halves (B activations live);
-// - WLive: each half's weights are loaded once per k and meet each item's activation in turn (R halves live).
-// Every form adds the products of a row in the same order, so results do not depend on how many items share a pass.
+// - XLive: the N items' activations are loaded once per word and meet the R weight halves one by one;
+// - WLive: the R weight halves of a substep are loaded once and meet the N items' activations one by one.
+// Both add each accumulator's products in the same order (word by word, substep by substep), so results do not depend
+// on the blocking, hence not on how many items share a pass.
 template <class Op, int R, int B, int First, int N, bool WLive>
 inline void item_pass(BlockState<Op, R, B>& s, const std::uint32_t* x, std::size_t xs, int k0, int k1, int j,
                       int nblocks, const float* xscale) {
