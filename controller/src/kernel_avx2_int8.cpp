@@ -36,6 +36,9 @@ struct OpInt8 {
     static constexpr int halves_per_block(int b) { return b == 1 ? 8 : b == 2 ? 3 : 2; }
     static constexpr int items_per_pass(int b) { return b <= 4 ? b : b <= 6 ? 3 : 4; }
     static constexpr int kWRegs = 1, kXRegs = 2;  // registers of one weight half, of one item's activation
+    // Software prefetch 2 KiB ahead at every batch size: these kernels do more work per byte than fp32 and leave the
+    // hardware prefetcher behind (measured on Zen 5, one item, 50 MB from DRAM: bf16 46 -> 51 GB/s, int8 45 -> 53).
+    static constexpr int kPrefetchBytes = 2048, kPrefetchMinBatch = 1;
     static int scales_per_item(int ksteps) { return int8_blocks(ksteps); }
     static void stage(Stage& s, const std::uint32_t* x, int k0, int k1) {
         int k = k0;

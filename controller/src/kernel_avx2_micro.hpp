@@ -5,8 +5,9 @@
 //
 // Each TU defines an Op: how a half's weights (Op::W) meet an activation (Op::X) into an accumulator, in how many
 // substeps per word (Op::kSubsteps: bf16 takes a word's two columns one after the other), how a block's activations
-// are staged (Op::stage), how the accumulator becomes 8 floats, and its register blocking per batch size
-// (halves_per_block, items_per_pass, the registers one W and one X take). Everything here has internal
+// are staged (Op::stage), how the accumulator becomes 8 floats, its register blocking per batch size
+// (halves_per_block, items_per_pass, the registers one W and one X take) and its software prefetch (how far ahead in
+// each panel stream, from which batch on). Everything here has internal
 // linkage, and no C++ standard header is included: no symbol is shared between TUs compiled with different
 // instruction sets.
 #pragma once
@@ -17,11 +18,6 @@
 
 namespace i2a::controller::detail {
 namespace {
-
-// Software prefetch distance in each panel stream, and from which batch on (as in the AVX-512 kernel: for few items
-// the hardware prefetcher alone keeps up with the stream, for many the compute-heavy loop needs help).
-constexpr int kPrefetchBytes = 4096;
-constexpr int kPrefetchMinBatch = 3;
 
 inline __m256i tail_mask8(int left) {
     const __m256i lane = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
@@ -55,11 +51,11 @@ inline void item_pass(BlockState<Op, R, B>& s, const std::uint32_t* x, std::size
         for (int b = 0; b < N; ++b) acc[r][b] = Op::zero();
     for (int k = k0; k < k1; ++k) {
         const int kk = k - k0;
-        if constexpr (First == 0 && B >= kPrefetchMinBatch) {
-            // kPrefetchBytes ahead in each panel's stream (once per block: later passes find the block in cache); near
-            // a panel's end, that far into the same panel of the next register block.
+        if constexpr (First == 0 && B >= Op::kPrefetchMinBatch) {
+            // Op::kPrefetchBytes ahead in each panel's stream (once per block: later passes find the block in cache);
+            // near a panel's end, that far into the same panel of the next register block.
             constexpr int kMaxPanels = R / 2 + 1;
-            const std::size_t ahead = static_cast<std::size_t>(k) * 64 + kPrefetchBytes;
+            const std::size_t ahead = static_cast<std::size_t>(k) * 64 + Op::kPrefetchBytes;
             const std::uint8_t* pf = s.panel0 + ahead + (ahead >= s.pstride ? (s.panels - 1) * s.pstride : 0);
 #pragma GCC unroll 16
             for (int p = 0; p < kMaxPanels; ++p) {
