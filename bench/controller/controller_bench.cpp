@@ -266,8 +266,7 @@ Timing time_steps(ctl::Controller& c, const std::vector<ctl::Observation>& obs, 
 }  // namespace
 
 nlohmann::json run_controller_bench(const ControllerBenchOptions& options, std::ostream* progress) {
-    const std::vector<std::string> presets =
-        options.presets.empty() ? default_presets() : options.presets;
+    const std::vector<std::string> presets = options.presets.empty() ? default_presets() : options.presets;
     const std::vector<std::string> precisions =
         options.precisions.empty() ? std::vector<std::string>{"fp32", "bf16", "int8"} : options.precisions;
     const std::vector<int> batches = options.batches.empty() ? std::vector<int>{1, 8} : options.batches;
@@ -277,7 +276,8 @@ nlohmann::json run_controller_bench(const ControllerBenchOptions& options, std::
         if (b < 1 || b > 64) throw Error("bench controller: batch " + std::to_string(b) + " is outside [1, 64]");
     }
     if (!(options.seconds_per_row > 0.0)) throw Error("bench controller: seconds per row must be positive");
-    const ctl::SimdPath requested = options.simd.empty() ? ctl::SimdPath::automatic : ctl::parse_simd_path(options.simd);
+    const ctl::SimdPath requested =
+        options.simd.empty() ? ctl::SimdPath::automatic : ctl::parse_simd_path(options.simd);
     // Every precision's path first (I2A_SIMD or the option naming one this machine cannot run fails here, not after
     // minutes of rows).
     std::vector<ctl::SimdPath> paths;
@@ -290,8 +290,8 @@ nlohmann::json run_controller_bench(const ControllerBenchOptions& options, std::
     const char* env = std::getenv("I2A_SIMD");
     result["simd"] = one_path ? ctl::to_string(paths[0]) : "mixed (see rows)";
     result["simd_requested"] = requested != ctl::SimdPath::automatic ? ctl::to_string(requested)
-                               : env != nullptr && *env != '\0' ? std::string("I2A_SIMD=") + env
-                                                                 : std::string("auto");
+                               : env != nullptr && *env != '\0'      ? std::string("I2A_SIMD=") + env
+                                                                     : std::string("auto");
     result["cpu_model"] = cpu_model();
     result["cpu_flags"] = ctl::cpu_simd_flags();
     result["peak_gflops"] = peaks.fp32.wall;
@@ -309,7 +309,8 @@ nlohmann::json run_controller_bench(const ControllerBenchOptions& options, std::
         "bound_ms = max(weight_bytes / bandwidth, flops / peak); the bandwidth is a STREAM triad over a working set "
         "of weight_bytes, measured just before the row; the peak is that of the arithmetic the kernel uses "
         "on the row's SIMD path (fp32 FMA, bf16 dot product or int8 dot product on avx512; FMA for fp32 and widened "
-        "bf16 and VPMADDUBSW/VPMADDWD for int8 on avx2; scalar FMA on portable). ms_per_step, bandwidth and peaks are wall-clock; the *_cpu "
+        "bf16 and VPMADDUBSW/VPMADDWD for int8 on avx2; scalar FMA on portable). ms_per_step, bandwidth and peaks are "
+        "wall-clock; the *_cpu "
         "fields are the same measured in this thread's CPU time (they differ when the machine is shared).";
     result["rows"] = nlohmann::json::array();
     double largest_ws = 0.0;
@@ -343,7 +344,9 @@ nlohmann::json run_controller_bench(const ControllerBenchOptions& options, std::
             const Peaks& row_peaks = peak_cache.at(model->simd_path());
             const bool fp32 = mo.precision == ctl::Precision::fp32, bf16 = mo.precision == ctl::Precision::bf16;
             const Rate peak = fp32 ? row_peaks.fp32 : bf16 ? row_peaks.bf16 : row_peaks.int8;
-            const std::string& peak_kind = fp32 ? row_peaks.fp32_kind : bf16 ? row_peaks.bf16_kind : row_peaks.int8_kind;
+            const std::string& peak_kind = fp32   ? row_peaks.fp32_kind
+                                           : bf16 ? row_peaks.bf16_kind
+                                                  : row_peaks.int8_kind;
             for (int batch : batches) {
                 ctl::ControllerOptions co;
                 co.seed = options.seed;
@@ -419,16 +422,16 @@ std::string format_controller_bench(const nlohmann::json& result) {
                       result.value("peak_gops_int8_dot", 0.0), result.value("peak_kind_int8", "").c_str());
         out << line;
         std::snprintf(line, sizeof line, "%-8s %-5s %-8s %5s %9s %9s %8s %8s %7s %8s %6s %9s %6s\n", "preset", "prec",
-                      "simd", "batch", "ms/step", "steps/s", "MB", "MFLOP", "GB/s", "bound", "ratio", "cpu ms", "cpu r");
+                      "simd", "batch", "ms/step", "steps/s", "MB", "MFLOP", "GB/s", "bound", "ratio", "cpu ms",
+                      "cpu r");
         out << line;
     }
     for (const auto& r : result.value("rows", nlohmann::json::array())) {
         std::snprintf(line, sizeof line, "%-8s %-5s %-8s %5d %9.4f %9.0f %8.2f %8.2f %7.1f %8.4f %6.2f %9.4f %6.2f\n",
                       r.value("preset", "").c_str(), r.value("precision", "").c_str(), r.value("simd", "").c_str(),
-                      r.value("batch", 0),
-                      r.value("ms_per_step", 0.0), r.value("steps_per_s", 0.0), r.value("weight_bytes", 0.0) / 1e6,
-                      r.value("flops", 0.0) / 1e6, r.value("bandwidth_gbps", 0.0), r.value("bound_ms", 0.0),
-                      r.value("ratio_to_bound", 0.0), r.value("cpu_ms_per_step", 0.0),
+                      r.value("batch", 0), r.value("ms_per_step", 0.0), r.value("steps_per_s", 0.0),
+                      r.value("weight_bytes", 0.0) / 1e6, r.value("flops", 0.0) / 1e6, r.value("bandwidth_gbps", 0.0),
+                      r.value("bound_ms", 0.0), r.value("ratio_to_bound", 0.0), r.value("cpu_ms_per_step", 0.0),
                       r.value("ratio_to_bound_cpu", 0.0));
         out << line;
     }

@@ -76,9 +76,12 @@ struct Preset {
 
 // DreamerV3's size table (deter, hidden, classes, the encoders' depth and units), extended to 800M by the paper's
 // model-scale table; tiny is this project's own, for tests and demos.
-constexpr Preset kPresets[] = {{"tiny", 64, 32, 4, 4},          {"size1m", 512, 64, 4, 4},
-                               {"size12m", 2048, 256, 16, 16},  {"size25m", 3072, 384, 24, 24},
-                               {"size50m", 4096, 512, 32, 32},  {"size200m", 8192, 1024, 64, 64},
+constexpr Preset kPresets[] = {{"tiny", 64, 32, 4, 4},
+                               {"size1m", 512, 64, 4, 4},
+                               {"size12m", 2048, 256, 16, 16},
+                               {"size25m", 3072, 384, 24, 24},
+                               {"size50m", 4096, 512, 32, 32},
+                               {"size200m", 8192, 1024, 64, 64},
                                {"size800m", 24576, 3072, 192, 192}};
 
 const Preset& preset(std::string_view name) {

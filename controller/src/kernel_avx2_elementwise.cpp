@@ -221,8 +221,8 @@ void softmax_mix_avx2(float* x, int groups, int classes, float unimix) {
         __m256 sum = _mm256_setzero_ps();
         for (int i = 0; i < classes; i += 8) {
             const __m256i m = tail_mask8(classes - i);
-            const __m256 e = _mm256_and_ps(exp_ps(_mm256_sub_ps(_mm256_maskload_ps(v + i, m), top)),
-                                           _mm256_castsi256_ps(m));
+            const __m256 e =
+                _mm256_and_ps(exp_ps(_mm256_sub_ps(_mm256_maskload_ps(v + i, m), top)), _mm256_castsi256_ps(m));
             sum = _mm256_add_ps(sum, e);
             _mm256_maskstore_ps(v + i, m, e);
         }

@@ -46,7 +46,9 @@ struct LoadF32 {
     using Acc = __m256;
     static constexpr int kBytes = 4;
     static __m256 zero() { return _mm256_setzero_ps(); }
-    static __m256 row8(const std::uint8_t* col, int r) { return _mm256_load_ps(reinterpret_cast<const float*>(col) + r); }
+    static __m256 row8(const std::uint8_t* col, int r) {
+        return _mm256_load_ps(reinterpret_cast<const float*>(col) + r);
+    }
     static __m256 add(__m256 a, __m256 b) { return _mm256_add_ps(a, b); }
     static __m256 finish(__m256 acc, const ColumnsView&, int) { return acc; }
 };

@@ -63,7 +63,8 @@ struct OpInt8 {
     // The addition is inline asm so that it updates the accumulator in place: with the intrinsic GCC 12 adds into a
     // temporary, copies it back and runs out of registers (spilling accumulators) at 8 items.
     static __m256i dot(__m256i acc, __m256i w, const X& x) {
-        const __m256i pairs = _mm256_madd_epi16(_mm256_maddubs_epi16(x.magnitude, _mm256_sign_epi8(w, x.value)), ones16());
+        const __m256i pairs =
+            _mm256_madd_epi16(_mm256_maddubs_epi16(x.magnitude, _mm256_sign_epi8(w, x.value)), ones16());
         __asm__("vpaddd %[p], %[acc], %[acc]" : [acc] "+x"(acc) : [p] "x"(pairs));
         return acc;
     }

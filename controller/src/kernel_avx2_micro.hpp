@@ -192,9 +192,8 @@ inline void chunk(const MatView& w, int h_begin, int h_end, const std::uint32_t*
                   int batch, float* y, std::size_t ys, const float* add, std::size_t as) {
     using Fn = void (*)(const MatView&, int, int, const std::uint32_t*, std::size_t, const float*, float*, std::size_t,
                         const float*, std::size_t);
-    static constexpr Fn loops[8] = {&halves_loop<Op, 1>, &halves_loop<Op, 2>, &halves_loop<Op, 3>,
-                                    &halves_loop<Op, 4>, &halves_loop<Op, 5>, &halves_loop<Op, 6>,
-                                    &halves_loop<Op, 7>, &halves_loop<Op, 8>};
+    static constexpr Fn loops[8] = {&halves_loop<Op, 1>, &halves_loop<Op, 2>, &halves_loop<Op, 3>, &halves_loop<Op, 4>,
+                                    &halves_loop<Op, 5>, &halves_loop<Op, 6>, &halves_loop<Op, 7>, &halves_loop<Op, 8>};
     const int b = batch < 1 ? 1 : (batch > 8 ? 8 : batch);
     loops[b - 1](w, h_begin, h_end, x, xs, xscale, y, ys, add, as);
 }
@@ -251,7 +250,8 @@ inline void gather_driver(const ColumnsView& c, const std::int32_t* idx, std::si
                     _mm256_storeu_ps(y + b * ys + r, _mm256_add_ps(_mm256_loadu_ps(base + b * bs + r), sum));
                 } else {
                     const __m256i m = tail_mask8(c.rows - r);
-                    _mm256_maskstore_ps(y + b * ys + r, m, _mm256_add_ps(_mm256_maskload_ps(base + b * bs + r, m), sum));
+                    _mm256_maskstore_ps(y + b * ys + r, m,
+                                        _mm256_add_ps(_mm256_maskload_ps(base + b * bs + r, m), sum));
                 }
             }
         }

@@ -288,7 +288,12 @@ std::size_t OneHotColumns::bytes_per_column() const noexcept {
 
 PackedMatrix::PackedMatrix(const float* w, int rows, int cols, std::size_t row_stride, const float* bias,
                            Precision precision, SimdPath path)
-    : precision_(precision), path_(i2a::controller::resolve_simd_path(path, precision)), rows_(rows), cols_(cols), panels_((rows + 15) / 16), ksteps_(ksteps_for(precision, cols)) {
+    : precision_(precision),
+      path_(i2a::controller::resolve_simd_path(path, precision)),
+      rows_(rows),
+      cols_(cols),
+      panels_((rows + 15) / 16),
+      ksteps_(ksteps_for(precision, cols)) {
     const std::size_t pstride = static_cast<std::size_t>(ksteps_) * 64;
     data_.assign(static_cast<std::size_t>(panels_) * pstride, 0);
     bias_.assign(static_cast<std::size_t>(panels_) * 16, 0.0f);

@@ -136,8 +136,8 @@ struct Packer {
             track(b.blocks.back());
         }
         if (shared_in > 0) {
-            b.shared = PackedMatrix(weight.data.data() + own_in, l.out, shared_in, stride, bias, options.precision,
-                                    path);
+            b.shared =
+                PackedMatrix(weight.data.data() + own_in, l.out, shared_in, stride, bias, options.precision, path);
             track(b.shared);
         }
         b.norm_scale = norm_of(l);

@@ -15,7 +15,8 @@ SimdPath parse_simd_path(std::string_view text, const std::string& key) {
     for (SimdPath p : {SimdPath::automatic, SimdPath::portable, SimdPath::avx2, SimdPath::avx512}) {
         if (text == to_string(p)) return p;
     }
-    throw ConfigError("", 0, key, "unknown SIMD path '" + std::string(text) + "' (known: auto, portable, avx2, avx512)");
+    throw ConfigError("", 0, key,
+                      "unknown SIMD path '" + std::string(text) + "' (known: auto, portable, avx2, avx512)");
 }
 
 const CpuFeatures& cpu_features() noexcept {
@@ -43,9 +44,17 @@ const CpuFeatures& cpu_features() noexcept {
 }
 
 std::vector<std::pair<const char*, bool>> CpuFeatures::named() const {
-    return {{"sse4_2", sse4_2},         {"avx", avx},           {"avx2", avx2},         {"fma", fma},
-            {"f16c", f16c},             {"avx512f", avx512f},   {"avx512bw", avx512bw}, {"avx512dq", avx512dq},
-            {"avx512vl", avx512vl},     {"avx512_bf16", avx512_bf16}, {"avx512_vnni", avx512_vnni},
+    return {{"sse4_2", sse4_2},
+            {"avx", avx},
+            {"avx2", avx2},
+            {"fma", fma},
+            {"f16c", f16c},
+            {"avx512f", avx512f},
+            {"avx512bw", avx512bw},
+            {"avx512dq", avx512dq},
+            {"avx512vl", avx512vl},
+            {"avx512_bf16", avx512_bf16},
+            {"avx512_vnni", avx512_vnni},
             {"avx_vnni", avx_vnni}};
 }
 
@@ -106,8 +115,7 @@ std::string unavailable_reason(SimdPath path, Precision precision, const CpuFeat
     return "";
 }
 
-SimdPath resolve_simd_path(SimdPath requested, Precision precision, const char* environment,
-                           const CpuFeatures& cpu) {
+SimdPath resolve_simd_path(SimdPath requested, Precision precision, const char* environment, const CpuFeatures& cpu) {
     std::string key = "simd";
     if (requested == SimdPath::automatic && environment != nullptr && *environment != '\0') {
         key = "I2A_SIMD";

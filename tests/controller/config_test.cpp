@@ -75,11 +75,13 @@ controller:
 // An image without `depth` gets the preset's encoder depth (the paper's table: 32 for size50m, 64 for size200m), also
 // when `sizes` overrides some of the preset's sizes.
 TEST(ControllerConfig, ImageDepthDefaultsToThePresets) {
-    const std::string rest = "  observation: {dim: 8, image: {width: 32, height: 32, channels: 3}}\n"
-                             "  actions: {discrete: 4}\n";
-    for (const auto& [preset, depth] : {std::pair{"size50m", 32}, std::pair{"size200m", 64},
-                                        std::pair{"size800m", 192}, std::pair{"tiny", 4}}) {
-        const auto cfg = parse_controller_config("controller:\n  preset: " + std::string(preset) + "\n" + rest, "s.yaml");
+    const std::string rest =
+        "  observation: {dim: 8, image: {width: 32, height: 32, channels: 3}}\n"
+        "  actions: {discrete: 4}\n";
+    for (const auto& [preset, depth] :
+         {std::pair{"size50m", 32}, std::pair{"size200m", 64}, std::pair{"size800m", 192}, std::pair{"tiny", 4}}) {
+        const auto cfg =
+            parse_controller_config("controller:\n  preset: " + std::string(preset) + "\n" + rest, "s.yaml");
         EXPECT_EQ(cfg.hparams.cnn_depth, depth) << preset;
         EXPECT_EQ(cfg.hparams.cnn_depth, preset_cnn_depth(preset));
     }

@@ -223,7 +223,8 @@ TEST_P(Kernels, OneHotColumnsSimdMatchesPortable) {
                         if (j >= 0) ref[b * (rows + 2) + r] += wt[static_cast<std::size_t>(r) * cols + j];
                     }
                 }
-            const std::string what = std::string(to_string(p)) + " " + to_string(path) + " rows " + std::to_string(rows);
+            const std::string what =
+                std::string(to_string(p)) + " " + to_string(path) + " rows " + std::to_string(rows);
             EXPECT_LT(normalised_error(y[1], y[0], y[0].size()), 1e-6) << what;
             EXPECT_LT(normalised_error(in_place[1], in_place[0], y[0].size()), 1e-6) << what;
             EXPECT_LT(normalised_error(y[0], ref, y[0].size()), p == Precision::fp32 ? 1e-6 : 3e-2) << what;

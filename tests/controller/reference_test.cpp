@@ -197,8 +197,8 @@ TEST_P(ReferenceLayers, EveryLayerShape) {
                     acc += static_cast<double>(wt[static_cast<std::size_t>(r) * cols + c]) * x[b * cols + c];
                 ref[b * rows + r] = acc;
             }
-        for (auto [p, limit] : {std::pair{Precision::fp32, 1e-6}, std::pair{Precision::bf16, 1e-2},
-                                std::pair{Precision::int8, 3e-2}}) {
+        for (auto [p, limit] :
+             {std::pair{Precision::fp32, 1e-6}, std::pair{Precision::bf16, 1e-2}, std::pair{Precision::int8, 3e-2}}) {
             if (!runs_here(path, p)) continue;
             const std::string what = l.name + " [" + std::to_string(rows) + " x " + std::to_string(cols) + "] " +
                                      to_string(p) + " " + to_string(path);

@@ -80,10 +80,10 @@ TEST(SimdPath, OverridesAndTheirErrors) {
     // The environment decides only when the option is automatic.
     EXPECT_EQ(resolve_simd_path(SimdPath::automatic, Precision::fp32, "portable", everything()), SimdPath::portable);
     EXPECT_EQ(resolve_simd_path(SimdPath::portable, Precision::fp32, "avx512", everything()), SimdPath::portable);
-    EXPECT_TRUE(contains(config_error([] { (void)resolve_simd_path(SimdPath::automatic, Precision::fp32, "sse9",
-                                                                   everything()); },
-                                      "I2A_SIMD"),
-                         "unknown SIMD path 'sse9' (known: auto, portable, avx2, avx512)"));
+    EXPECT_TRUE(contains(
+        config_error([] { (void)resolve_simd_path(SimdPath::automatic, Precision::fp32, "sse9", everything()); },
+                     "I2A_SIMD"),
+        "unknown SIMD path 'sse9' (known: auto, portable, avx2, avx512)"));
     // A path the processor lacks: the error names the path, the precision and the missing instructions.
     const std::string no_vnni = config_error(
         [] { (void)resolve_simd_path(SimdPath::automatic, Precision::int8, "avx512", avx512_without_vnni()); },

@@ -59,10 +59,10 @@ inline bool runs_here(SimdPath path, Precision precision) {
 }  // namespace i2a::controller::test
 
 /// In a test body: fails or skips the test (see check_path) unless `path` runs `precision` here.
-#define I2A_REQUIRE_PATH(path, precision)                                                           \
-    do {                                                                                            \
-        const ::i2a::controller::test::PathCheck i2a_check_ = ::i2a::controller::test::check_path(  \
-            (path), (precision));                                                                   \
-        if (i2a_check_.fail) FAIL() << i2a_check_.why;                                              \
-        if (!i2a_check_.runs()) GTEST_SKIP() << i2a_check_.why;                                     \
+#define I2A_REQUIRE_PATH(path, precision)                             \
+    do {                                                              \
+        const ::i2a::controller::test::PathCheck i2a_check_ =         \
+            ::i2a::controller::test::check_path((path), (precision)); \
+        if (i2a_check_.fail) FAIL() << i2a_check_.why;                \
+        if (!i2a_check_.runs()) GTEST_SKIP() << i2a_check_.why;       \
     } while (false)
