@@ -32,7 +32,7 @@ bool same_learned_controller(const controller::ControllerConfig& a, const contro
     const auto& x = a.options;
     const auto& y = b.options;
     return a.hparams == b.hparams && a.weights_path == b.weights_path && a.init_seed == b.init_seed &&
-           a.model.precision == b.model.precision && a.model.allow_simd == b.model.allow_simd &&
+           a.model.precision == b.model.precision && a.model.simd == b.model.simd &&
            x.temperature == y.temperature && x.stop_threshold == y.stop_threshold && x.strict == y.strict &&
            x.greedy == y.greedy && x.latent_mode == y.latent_mode && x.compute_value == y.compute_value &&
            x.noop_action == y.noop_action && x.seed == y.seed;

@@ -1,4 +1,5 @@
 // The one YAML parser of the controller: the `controller:` section.
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <optional>
@@ -39,8 +40,10 @@ void apply_section(const yaml::Node& c, ControllerConfig& cfg, const std::filesy
                    "temperature", "stop_threshold", "strict", "greedy", "latent_mode", "noop_action", "value", "seed",
                    "simd"});
     if (c["kind"].defined()) (void)c["kind"].as_choice({"learned", "scripted"});
+    // The preset the image encoder's default depth comes from (kept through `sizes` overrides).
+    std::string base_preset = cfg.preset;
     if (c["preset"].defined()) {
-        cfg.preset = c["preset"].as_string();
+        cfg.preset = base_preset = c["preset"].as_string();
         const HyperParams before = cfg.hparams;
         try {
             cfg.hparams = hparams_preset(cfg.preset);
@@ -84,7 +87,11 @@ void apply_section(const yaml::Node& c, ControllerConfig& cfg, const std::filesy
         hp.image_width = as_size(img["width"], 1024);
         hp.image_height = as_size(img["height"], 1024);
         hp.image_channels = as_size(img["channels"], 4);
-        hp.cnn_depth = img["depth"].defined() ? as_size(img["depth"], 256) : 16;
+        const auto names = preset_names();
+        const bool named = std::find(names.begin(), names.end(), base_preset) != names.end();
+        hp.cnn_depth = img["depth"].defined() ? as_size(img["depth"], 256)
+                       : named               ? preset_cnn_depth(base_preset)
+                                             : hp.cnn_depth;
     }
     const auto act = c["actions"];
     if (act.defined()) {
@@ -105,7 +112,14 @@ void apply_section(const yaml::Node& c, ControllerConfig& cfg, const std::filesy
     if (c["precision"].defined()) {
         cfg.model.precision = static_cast<Precision>(c["precision"].as_choice({"fp32", "bf16", "int8"}));
     }
-    if (c["simd"].defined()) cfg.model.allow_simd = c["simd"].as_bool();
+    if (const auto n = c["simd"]; n.defined()) {
+        // The same names and order as SimdPath; a path this machine cannot run is refused here, at its line.
+        cfg.model.simd = static_cast<SimdPath>(n.as_choice({"auto", "portable", "avx2", "avx512"}));
+        if (std::string why; !simd_path_available(cfg.model.simd, cfg.model.precision, &why)) {
+            n.fail(std::string("the ") + to_string(cfg.model.simd) + " path cannot run " +
+                   to_string(cfg.model.precision) + " weights here: " + why);
+        }
+    }
     ControllerOptions& o = cfg.options;
     if (const auto t = c["temperature"]; t.defined()) {
         o.temperature = static_cast<float>(t.as_double());

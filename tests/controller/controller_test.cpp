@@ -4,11 +4,13 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 
 #include "i2a/controller/language_encoder.hpp"
 #include "i2a/core/error.hpp"
+#include "simd_paths.hpp"
 #include "test_support.hpp"
 
 namespace i2a::controller::test {
@@ -195,11 +197,16 @@ TEST(Sampling, TemperatureSharpensTheActor) {
     EXPECT_LT(top_share(5.0f), top_share(0.05f));
 }
 
-TEST(Batch, EqualsSeparateControllers) {
+// Batches on every path: each register blocking of a batch must add a row's products in the order one agent does.
+class Batch : public ::testing::TestWithParam<SimdPath> {};
+
+INSTANTIATE_TEST_SUITE_P(Paths, Batch, ::testing::ValuesIn(all_paths()), path_name);
+
+TEST_P(Batch, EqualsSeparateControllers) {
     const HyperParams hp = sizes("tiny", 24, 6, 2, true);
     for (Precision p : {Precision::fp32, Precision::bf16, Precision::int8}) {
-        ModelOptions mo;
-        mo.precision = p;
+        if (!runs_here(GetParam(), p)) continue;
+        const ModelOptions mo{p, GetParam()};
         const auto model = Model::create(hp, perturbed_weights(hp, 5), mo);
         const ControllerOptions co = deterministic();
         constexpr int n = 11;  // more than one chunk of 8
@@ -230,11 +237,11 @@ TEST(Batch, EqualsSeparateControllers) {
 // Each agent of a batch changes its embedding (new ids, the same id with another embedding, none) and is reset at
 // its own steps, and some instructions complete: in every precision the batch still equals one controller per
 // agent, bit for bit, so the cached instruction terms are per agent.
-TEST(Batch, EqualsSeparateControllersThroughInstructionChanges) {
+TEST_P(Batch, EqualsSeparateControllersThroughInstructionChanges) {
     const HyperParams hp = sizes("tiny", 24, 6, 2);
     for (Precision p : {Precision::fp32, Precision::bf16, Precision::int8}) {
-        ModelOptions mo;
-        mo.precision = p;
+        if (!runs_here(GetParam(), p)) continue;
+        const ModelOptions mo{p, GetParam()};
         const auto model = Model::create(hp, perturbed_weights(hp, 8), mo);
         ControllerOptions co = deterministic(0.6f);  // each agent of a batch samples from its own stream
         co.compute_value = true;
@@ -288,6 +295,43 @@ TEST(Reset, StartsANewEpisode) {
     ASSERT_EQ(c.step_batch(views, sps, r, 2), StepStatus::ok);
     const StepResult f = fresh.step(views[0], sps[0]);
     EXPECT_TRUE(same(r[0], f));
+}
+
+// An episode reset does not bring a completed instruction back into force: the same still-active setpoint (same id)
+// conditions nothing after reset() (exactly like no instruction on a fresh controller), until a new id arrives. An
+// instruction not yet completed stays in force across a reset.
+TEST(Reset, KeepsACompletedInstructionCompleted) {
+    const HyperParams hp = sizes("tiny");
+    const auto fires = tiny_model(hp, 3, 500.0f);  // the stop head fires whenever an instruction is in force
+    Controller c(fires, deterministic());
+    const auto obs = observations(hp.obs_dim, 4, 12);
+    const Setpoint first = instruction(1, hp.embed_dim, 10), second = instruction(2, hp.embed_dim, 11);
+    const StepResult r0 = c.step(view(obs[0]), first);
+    ASSERT_TRUE(r0.instruction_in_force);
+    ASSERT_TRUE(r0.stopped);
+
+    c.reset(0);
+    Controller fresh(fires, deterministic());  // a new episode with no instruction in force
+    const StepResult r1 = c.step(view(obs[1]), first);
+    EXPECT_FALSE(r1.instruction_in_force) << "a completed instruction came back into force after reset()";
+    EXPECT_FALSE(r1.stopped);
+    EXPECT_EQ(r1.instruction_id, 0u);
+    EXPECT_TRUE(same(r1, fresh.step(view(obs[1]), Setpoint{})));
+    EXPECT_EQ(std::memcmp(c.deter_state(0), fresh.deter_state(0), hp.deter * 4), 0);
+
+    c.reset_all();
+    EXPECT_FALSE(c.step(view(obs[2]), first).instruction_in_force) << "reset_all() too";
+    const StepResult r3 = c.step(view(obs[3]), second);
+    EXPECT_TRUE(r3.instruction_in_force) << "a new id is in force after the reset";
+    EXPECT_EQ(r3.instruction_id, 2u);
+
+    // Never completed (the stop head cannot reach the threshold): in force before and after the reset.
+    Controller open(tiny_model(hp), deterministic(1.0f));
+    EXPECT_TRUE(open.step(view(obs[0]), first).instruction_in_force);
+    open.reset(0);
+    const StepResult r4 = open.step(view(obs[1]), first);
+    EXPECT_TRUE(r4.instruction_in_force);
+    EXPECT_EQ(r4.instruction_id, 1u);
 }
 
 TEST(Refusals, BadInputIsRefusedAndStateKept) {
@@ -380,6 +424,31 @@ TEST(Sizes, PresetsAndValidation) {
     EXPECT_EQ(hparams_preset("size50m").deter, 4096);
     EXPECT_EQ(hparams_preset("size25m").classes, 24);
     EXPECT_EQ(hparams_preset("size1m").hidden, 64);
+    // The paper's model-scale table: deter / hidden / classes / depth / units.
+    struct Row {
+        const char* name;
+        int deter, hidden, classes, depth, units;
+    };
+    for (const Row& r : {Row{"size50m", 4096, 512, 32, 32, 512}, Row{"size200m", 8192, 1024, 64, 64, 1024},
+                         Row{"size800m", 24576, 3072, 192, 192, 3072}}) {
+        const HyperParams p = hparams_preset(r.name);
+        EXPECT_EQ(p.deter, r.deter) << r.name;
+        EXPECT_EQ(p.hidden, r.hidden) << r.name;
+        EXPECT_EQ(p.classes, r.classes) << r.name;
+        EXPECT_EQ(p.units, r.units) << r.name;
+        EXPECT_EQ(preset_cnn_depth(r.name), r.depth) << r.name;
+        HyperParams with_image = sizes(r.name, 64, 18, 0);
+        with_image.image_width = with_image.image_height = 64;
+        with_image.image_channels = 3;
+        with_image.cnn_depth = preset_cnn_depth(r.name);
+        EXPECT_NO_THROW(with_image.validate()) << r.name;
+        EXPECT_NO_THROW((void)tensor_specs(with_image)) << r.name;
+    }
+    const auto names = preset_names();
+    for (const char* n : {"tiny", "size1m", "size12m", "size25m", "size50m", "size200m", "size800m"}) {
+        EXPECT_NE(std::find(names.begin(), names.end(), n), names.end()) << n;
+    }
+    EXPECT_THROW((void)preset_cnn_depth("size7m"), ConfigError);
     try {
         (void)hparams_preset("size7m");
         ADD_FAILURE();
@@ -413,7 +482,7 @@ TEST(Accounting, BytesAndFlops) {
     // added, no multiplication.
     macs -= H * SC + 2 * U * SC;
     const std::size_t adds = S * (H + 2 * U);
-    const auto f32 = Model::create(hp, w), i8 = Model::create(hp, w, {Precision::int8, true});
+    const auto f32 = Model::create(hp, w), i8 = Model::create(hp, w, {Precision::int8});
     EXPECT_EQ(f32->step_flops(), 2 * macs + adds);
     const std::size_t value_macs = D * U + static_cast<std::size_t>(hp.value_layers - 1) * U * U + U * hp.value_bins;
     EXPECT_EQ(f32->step_flops(true), 2 * (macs + value_macs) + adds + S * U);

@@ -61,9 +61,13 @@ TEST_P(Parity, EigenControllerMatchesLibtorch) {
     opt.latent_mode = true;
     opt.compute_value = true;
     opt.stop_threshold = 1.0f;  // p_stop is clamped below 1: the instruction stays in force
-    for (bool simd : {false, true}) {
+    for (controller::SimdPath path :
+         {controller::SimdPath::portable, controller::SimdPath::avx2, controller::SimdPath::avx512}) {
+        // Every path this processor runs (portable always does).
+        if (!controller::simd_path_available(path, controller::Precision::fp32)) continue;
+        const char* simd = controller::to_string(path);
         controller::ModelOptions mo;
-        mo.allow_simd = simd;
+        mo.simd = path;
         controller::Controller ctl(controller::Model::create(hp, weights, mo), opt);
 
         std::mt19937_64 rng(7);
@@ -140,7 +144,7 @@ TEST_P(Parity, EigenControllerMatchesLibtorch) {
         EXPECT_LT(max_stop, 1e-5) << "simd " << simd;
         EXPECT_LT(max_value, 1e-5) << "simd " << simd;
         EXPECT_LT(max_mean, 1e-5) << "simd " << simd;
-        std::printf("%s simd=%d: |dh|/|h| %.2e, |dp_stop| %.2e, |dvalue| %.2e, |dtanh(mean)| %.2e\n", c.name, simd,
+        std::printf("%s simd=%s: |dh|/|h| %.2e, |dp_stop| %.2e, |dvalue| %.2e, |dtanh(mean)| %.2e\n", c.name, simd,
                     max_h, max_stop, max_value, max_mean);
     }
 }
