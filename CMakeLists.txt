@@ -43,6 +43,8 @@ add_subdirectory(bench)
 add_subdirectory(agent)
 if(I2A_BUILD_EXAMPLES)
   add_subdirectory(examples)
+else()
+  add_subdirectory(examples/coop_switches)  # a library the agent runtime and its tests use
 endif()
 if(I2A_BUILD_TESTS)
   enable_testing()
