@@ -1,11 +1,15 @@
-# coop_switches: an N-agent cooperative puzzle (rules, observations, vocabulary, scripted
-# controller). A library without DDS: the agent runtime and its tests use it, so it is built with or
-# without I2A_BUILD_EXAMPLES.
+# coop_switches: an N-agent cooperative puzzle (rules, observations, vocabulary, scripted controller
+# and planner, and an in-process lock-step run). A library without DDS: the agent runtime and its
+# tests use it, so it is built with or without I2A_BUILD_EXAMPLES.
 add_library(i2a_coop_switches
+  src/chat_router.cpp
   src/controller.cpp
+  src/coordination.cpp
   src/environment.cpp
   src/layout.cpp
+  src/lockstep.cpp
   src/navigation.cpp
+  src/planner.cpp
   src/view.cpp
   src/vocabulary.cpp)
 add_library(i2a::coop_switches ALIAS i2a_coop_switches)

@@ -1,10 +1,19 @@
-# coop_switches: rules, observations, vocabulary and controller (unit).
+# coop_switches: rules, observations, vocabulary, controller and planner (unit), and the whole
+# puzzle through real planner engines in one process (unit: threads, no DDS).
 if(NOT TARGET i2a_coop_switches)
   return()
 endif()
 i2a_add_test(coop_switches_test LABEL unit
-  SOURCES rules_test.cpp observation_test.cpp vocabulary_test.cpp controller_test.cpp
+  SOURCES rules_test.cpp observation_test.cpp vocabulary_test.cpp controller_test.cpp planner_test.cpp
   LIBRARIES i2a::coop_switches)
+i2a_add_test(coop_switches_lockstep_test LABEL unit TIMEOUT 300
+  SOURCES lockstep_test.cpp
+  LIBRARIES i2a::coop_switches)
+# Links the DDS gateway only to compare its partition routes with the in-process router's.
+i2a_add_test(coop_switches_routes_test LABEL unit
+  SOURCES routes_test.cpp
+  LIBRARIES i2a::coop_switches i2a::planner_gateway)
+
 # The library's public headers, like every component's (tests/headers covers only top-level
 # components): each compiles alone with -Werror and pulls in no vendor or heavy header.
 file(GLOB coop_headers CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/examples/coop_switches/include/i2a/coop_switches/*.hpp)
