@@ -21,3 +21,10 @@ i2a_target_warnings(i2a_coop_switches)
 set_target_properties(i2a_coop_switches PROPERTIES EXPORT_NAME coop_switches)
 install(TARGETS i2a_coop_switches EXPORT i2aTargets)
 install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+
+if(I2A_BUILD_EXAMPLES)
+  # Prints steps to open, steps to solve and chat messages for N = 2..32 in each chat mode.
+  add_executable(coop_switches_figures figures.cpp)
+  target_link_libraries(coop_switches_figures PRIVATE i2a::coop_switches)
+  i2a_target_warnings(coop_switches_figures)
+endif()
