@@ -47,6 +47,8 @@ add_subdirectory(agent)
 add_subdirectory(trainer)
 if(I2A_BUILD_EXAMPLES)
   add_subdirectory(examples)
+else()
+  add_subdirectory(examples/coop_switches)  # a library the agent runtime and its tests use
 endif()
 if(I2A_BUILD_TESTS)
   enable_testing()
