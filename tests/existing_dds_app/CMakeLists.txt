@@ -10,4 +10,6 @@ if(NOT TARGET fleet_sim)
   return()  # no Cyclone DDS
 endif()
 
-i2a_add_test(existing_dds_app_logic_test LABEL unit SOURCES fleet_world_test.cpp LIBRARIES fleet_world)
+i2a_add_test(existing_dds_app_logic_test LABEL unit
+  SOURCES fleet_world_test.cpp fleet_controller_test.cpp
+  LIBRARIES fleet_world i2a_dds_app_controller)
