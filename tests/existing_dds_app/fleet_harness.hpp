@@ -159,6 +159,8 @@ class FleetAgents {
         answer(robot, state);
     }
     i2a::mw::Writer<i2a::msg::Action>& actions() { return *actions_; }
+    /// Mean time from an answered observation's stamp (the simulator's clock, same host) to its take.
+    double mean_latency_us() const { return answered_ ? latency_ns_ / 1e3 / static_cast<double>(answered_) : 0.0; }
     const RobotLog& robot(const std::string& id) const { return robots_.at(id).log; }
 
   private:
@@ -179,6 +181,11 @@ class FleetAgents {
     }
 
     void answer(const std::string& id, Robot& r) {
+        latency_ns_ += static_cast<double>(
+            std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch())
+                .count() -
+            obs_.stamp_ns);
+        ++answered_;
         if (!r.started || obs_.episode != r.episode) {
             r.started = true;
             r.episode = obs_.episode;
@@ -229,6 +236,8 @@ class FleetAgents {
     std::map<std::string, Robot> robots_;
     i2a::msg::Observation obs_;
     i2a::msg::Action action_;
+    double latency_ns_ = 0.0;
+    std::uint64_t answered_ = 0;
 };
 
 }  // namespace fleet_test

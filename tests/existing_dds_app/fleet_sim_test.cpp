@@ -87,7 +87,8 @@ TEST_P(FleetSimDriven, ThreeRobotsDockInEveryEpisode) {
     FleetAgents agents(vendor, domain_for(vendor, 220), partition, robots, {});
     ASSERT_EQ(drive_to_the_end(sim, {&agents}), 0) << sim.output();
 
-    std::cout << "[" << vendor << "] " << sim.summary().dump() << "\n";
+    std::cout << "[" << vendor << "] " << sim.summary().dump() << ", observation latency " << agents.mean_latency_us()
+              << " us\n";
     expect_reference_summary(sim.summary(), robots, 10, sim.output());
     for (const auto& r : robots) {
         const auto& log = agents.robot(r);
@@ -215,10 +216,14 @@ TEST_P(FleetSimDriven, AMissingActionIsANoOpAndSilenceEndsTheRun) {
 INSTANTIATE_TEST_SUITE_P(Vendors, FleetSimDriven, ::testing::ValuesIn(i2a::mw::compiled_vendors()),
                          [](const ::testing::TestParamInfo<std::string>& p) { return p.param; });
 
-// Half the fleet answered over Fast DDS, half over Cyclone DDS, in one lock-step run.
-TEST(FleetSim, BothVendorsDriveOneFleetTogether) {
-    const auto vendors = i2a::mw::compiled_vendors();
+// Half the fleet answered over Fast DDS, half over Cyclone DDS, in one lock-step run; the two
+// participants made in either order.
+class FleetSimBothVendors : public ::testing::TestWithParam<bool> {};
+
+TEST_P(FleetSimBothVendors, DriveOneFleetTogether) {
+    auto vendors = i2a::mw::compiled_vendors();
     ASSERT_EQ(vendors.size(), 2u) << "this test needs both vendors compiled in";
+    if (GetParam()) std::swap(vendors[0], vendors[1]);
     const std::vector<std::string> robots = {"r0", "r1", "r2", "r3"};
     const std::string partition = fleet_test::unique_name("p");
     SimProcess sim(sim_args(robots, 226, partition, 2, {"--controllers", "2", "--deadline-ms", "10000"}));
@@ -226,9 +231,15 @@ TEST(FleetSim, BothVendorsDriveOneFleetTogether) {
     FleetAgents a(vendors[0], 226, partition, {"r0", "r2"}, {false, false});
     FleetAgents b(vendors[1], 226, partition, {"r1", "r3"}, {false, false});
     ASSERT_EQ(drive_to_the_end(sim, {&a, &b}), 0) << sim.output();
-    std::cout << "[" << vendors[0] << " + " << vendors[1] << "] " << sim.summary().dump() << "\n";
+    std::cout << "[" << vendors[0] << " then " << vendors[1] << "] " << sim.summary().dump() << ", observation latency "
+              << a.mean_latency_us() << " us (" << vendors[0] << "), " << b.mean_latency_us() << " us (" << vendors[1]
+              << ")\n";
     expect_reference_summary(sim.summary(), robots, 2, sim.output());
 }
+
+INSTANTIATE_TEST_SUITE_P(Order, FleetSimBothVendors, ::testing::Bool(), [](const ::testing::TestParamInfo<bool>& p) {
+    return p.param ? std::string("SecondVendorFirst") : std::string("FirstVendorFirst");
+});
 
 // Without --json: one line per episode and a one-line summary, as a user reads them.
 TEST(FleetSim, PrintsEachEpisodeAndAPlainSummary) {
