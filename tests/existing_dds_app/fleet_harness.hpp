@@ -67,6 +67,8 @@ class SimProcess {
         return output().find(text) != std::string::npos;
     }
     std::optional<int> exit_code(std::chrono::milliseconds timeout = 0ms) { return child_->wait(timeout); }
+    /// SIGTERM, then SIGKILL after `grace`; the exit code.
+    int terminate(std::chrono::milliseconds grace) { return child_->terminate(grace); }
 
     /// The last line of output that is a JSON object (the --json summary).
     nlohmann::json summary() const {

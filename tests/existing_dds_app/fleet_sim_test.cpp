@@ -241,6 +241,26 @@ INSTANTIATE_TEST_SUITE_P(Order, FleetSimBothVendors, ::testing::Bool(), [](const
     return p.param ? std::string("SecondVendorFirst") : std::string("FirstVendorFirst");
 });
 
+// SIGTERM (or Ctrl-C) ends the run after the step in progress, with the summary of what ran.
+TEST(FleetSim, ASignalEndsTheRunAfterTheCurrentStepWithItsSummary) {
+    const std::string vendor = i2a::mw::compiled_vendors().front();
+    const std::string partition = fleet_test::unique_name("p");
+    SimProcess sim(sim_args({"r0"}, 227, partition, 3, {"--deadline-ms", "300"}));
+    FleetAgents agents(vendor, 227, partition, {"r0"}, {});
+    const auto first = agents.next_observation(20s);
+    ASSERT_TRUE(first) << sim.output();
+    agents.answer(*first);
+    const auto second = agents.next_observation(20s);
+    ASSERT_TRUE(second) << sim.output();
+    ASSERT_EQ(second->step, 1u);
+    EXPECT_EQ(sim.terminate(20s), 0) << sim.output();
+    const auto s = sim.summary();
+    EXPECT_TRUE(s["interrupted"].get<bool>()) << sim.output();
+    EXPECT_EQ(s["episodes"], 1u) << sim.output();
+    EXPECT_EQ(s["steps"], 2u) << sim.output();
+    EXPECT_EQ(s["missed"], 1u) << sim.output();
+}
+
 // Without --json: one line per episode and a one-line summary, as a user reads them.
 TEST(FleetSim, PrintsEachEpisodeAndAPlainSummary) {
     const std::string vendor = i2a::mw::compiled_vendors().front();

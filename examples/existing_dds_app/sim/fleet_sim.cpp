@@ -37,8 +37,6 @@ int main(int argc, char** argv) {
         }
         fleet::FleetWorld world({o.agents, o.horizon, o.seed});
         fleet::CycloneLink link({o.domain, o.partition, o.watch});
-        std::signal(SIGINT, [](int) { stop_signal = 1; });
-        std::signal(SIGTERM, [](int) { stop_signal = 1; });
 
         say(std::to_string(o.agents.size()) + " robots (" + joined(o.agents) + ") on Cyclone DDS domain " +
             std::to_string(o.domain) + (o.partition.empty() ? "" : ", partition '" + o.partition + "'") +
@@ -54,6 +52,10 @@ int main(int argc, char** argv) {
         }
         say("started: " + std::to_string(m.observation_readers) + " observation reader(s), " +
             std::to_string(m.action_writers) + " action writer(s)");
+        // From here on a signal ends the run after the current step, with its summary; before, it
+        // simply ends the process.
+        std::signal(SIGINT, [](int) { stop_signal = 1; });
+        std::signal(SIGTERM, [](int) { stop_signal = 1; });
         const fleet::Summary s = fleet::run_lockstep(o, world, link, say, [] { return stop_signal != 0; });
         std::printf("%s\n", fleet::format_summary(s, o.agents.size(), o.json).c_str());
         return s.gave_up ? 3 : 0;
