@@ -118,9 +118,6 @@ protected:
     void SetUp() override { I2A_REQUIRE_VENDOR("fastdds"); }
 };
 
-
-
-
 TEST_F(FastDdsHost, SamplesFlowBothWaysNextToAndOnTheApplicationsParticipant) {
     const mw::TransportConfig transport = test_transport("fastdds");
     const std::string topic = test_topic("observation");
@@ -140,6 +137,10 @@ TEST_F(FastDdsHost, SamplesFlowBothWaysNextToAndOnTheApplicationsParticipant) {
         // Each reader sees the three writers: the application's and both of i2a's.
         ASSERT_TRUE(next_reader.wait_for_matched(3, 10s));
         ASSERT_TRUE(adopted_reader.wait_for_matched(3, 10s));
+        // And each writer sees the three readers: a volatile sample goes only to the readers its
+        // writer has matched itself.
+        ASSERT_TRUE(next_writer.wait_for_matched(3, 10s));
+        ASSERT_TRUE(adopted_writer.wait_for_matched(3, 10s));
         ASSERT_TRUE(eventually([&] { return app.writers_matched() == 3 && app.readers_matched() == 3; }));
 
         app.write("app", 1);
