@@ -234,7 +234,13 @@ bool ControlGroup::prepare(std::size_t i) {
     // The step boundary: the only place an instruction is taken.
     consume_instruction(m, i);
     if (c.obs.done) {
-        c.fresh = false;  // the episode is over: nothing to act on
+        // The episode is over: nothing to act on. A host whose lock-step waits for an answer to
+        // every observation gets the no-op (counted as a step, not a controller pass).
+        if (c.fresh && m.config.answer_final_observation) {
+            const float zeros[1] = {0.0f};
+            finish(m, i, m.config.noop_action, zeros, 0, 0.0f, false, false);
+        }
+        c.fresh = false;
         return false;
     }
     if (m.config.planning == PlanningMode::Offline && !c.in_force) {

@@ -17,8 +17,8 @@ i2a_add_test(existing_dds_app_logic_test LABEL unit
 # fleet_sim run as its own process, driven by i2a agents of each vendor; and the proof that it holds
 # no i2a code.
 i2a_add_test(existing_dds_app_test LABEL integration TIMEOUT 300
-  SOURCES fleet_sim_test.cpp fleet_isolation_test.cpp
-  LIBRARIES i2a::middleware i2a_dds_app_controller fleet_world i2a_bench_transport nlohmann_json::nlohmann_json)
+  SOURCES fleet_sim_test.cpp fleet_isolation_test.cpp fleet_runtime_test.cpp
+  LIBRARIES i2a::middleware i2a::agent i2a_dds_app_controller fleet_world i2a_bench_transport nlohmann_json::nlohmann_json)
 get_target_property(fleet_types_dir fleet_types BINARY_DIR)
 target_compile_definitions(existing_dds_app_test PRIVATE
   FLEET_SIM="$<TARGET_FILE:fleet_sim>"

@@ -75,6 +75,10 @@ struct AgentConfig {
     /// The environment's no-op (sent while an offline agent waits in real-time mode) and action sizes.
     std::int32_t noop_action = 0;
     std::uint32_t continuous_actions = 0;
+    /// Answer the observation that ends an episode (done) too, with the no-op action. i2a's own
+    /// environment node needs no answer to it; a host whose lock-step waits for an answer to every
+    /// observation does (examples/existing_dds_app).
+    bool answer_final_observation = false;
     /// The planner gateway of this agent in this process; absent = it runs elsewhere (`i2a planner`)
     /// and only the controller side runs here.
     std::optional<planner::GatewayConfig> gateway;
