@@ -29,7 +29,7 @@ mw::TransportConfig transport(const std::string& name) {
 RunReport run(const std::string& yaml, const EnvironmentRegistry& registry = EnvironmentRegistry::builtin()) {
     TempDir dir;
     dir.write("replay.yaml", "loop: true\ninstructions: [go right, go left]\n");
-    dir.write("slow.yaml", "loop: true\nadvance_latency: 100ms\nemit_latency: 100ms\ninstructions: [go right, go left]\n");
+    dir.write("slow.yaml", "loop: true\nadvance_latency: 400ms\nemit_latency: 400ms\ninstructions: [go right, go left]\n");
     const Scenario s = load_scenario(dir.write("scenario.yaml", transport_yaml() + yaml), registry);
     RunOptions o;
     o.timeout = 120s;
@@ -40,14 +40,15 @@ RunReport run(const std::string& yaml, const EnvironmentRegistry& registry = Env
 
 TEST(Runtime, OnlineNeverBlocksAndOfflineWaitsForEveryInstruction) {
     I2A_REQUIRE_VENDOR();
-    // The planner takes 200 ms per instruction (advance 100 ms, then emit 100 ms); the lock-step
-    // deadline is 50 ms, so an agent that waits past it must say so to be held rather than missed.
+    // The planner takes 800 ms per instruction (advance 400 ms, then emit 400 ms); the lock-step
+    // deadline is 300 ms (far above a step's own time, also under a sanitizer), so an agent that
+    // waits past it must say so to be held rather than missed.
     const std::string agent = "agents:\n  - id: a0\n    controller: {kind: scripted}\n    planner: {kind: replay, file: slow.yaml}\n";
-    const std::string lockstep = "environment: {kind: point, params: {horizon: 60}}\nrun: {mode: lockstep, deadline: 50ms}\n" + agent;
+    const std::string lockstep = "environment: {kind: point, params: {horizon: 40}}\nrun: {mode: lockstep, deadline: 300ms}\n" + agent;
 
-    // Online, in real time for one second: instructions arrive while the agent keeps stepping.
+    // Online, in real time for 2.5 s: instructions arrive while the agent keeps stepping.
     const RunReport realtime =
-        run("environment: {kind: point, params: {horizon: 100}}\nrun: {mode: realtime, control_period: 10ms}\n" + agent);
+        run("environment: {kind: point, params: {horizon: 250}}\nrun: {mode: realtime, control_period: 10ms}\n" + agent);
     ASSERT_TRUE(realtime.ok()) << realtime.error;
     ASSERT_EQ(realtime.agents.size(), 1u);
     EXPECT_GE(realtime.agents[0].instructions, 2u);
@@ -56,7 +57,7 @@ TEST(Runtime, OnlineNeverBlocksAndOfflineWaitsForEveryInstruction) {
     // Online in lock-step: the agent answers every step at once, so the environment never holds.
     const RunReport online = run(lockstep);
     ASSERT_TRUE(online.ok()) << online.error;
-    EXPECT_EQ(online.env.steps, 60u);
+    EXPECT_EQ(online.env.steps, 40u);
     EXPECT_EQ(online.agents[0].blocking_steps, 0u);
     EXPECT_EQ(online.env.holds, 0u);
     EXPECT_EQ(online.env.missed_steps[0], 0u);
@@ -66,11 +67,11 @@ TEST(Runtime, OnlineNeverBlocksAndOfflineWaitsForEveryInstruction) {
     const RunReport offline = run(lockstep + "    planning: offline\n");
     ASSERT_TRUE(offline.ok()) << offline.error;
     const AgentMetrics& off = offline.agents[0];
-    EXPECT_EQ(offline.env.steps, 60u);
+    EXPECT_EQ(offline.env.steps, 40u);
     ASSERT_GE(off.instructions, 2u);
     EXPECT_GE(off.blocking_steps + 1, off.instructions);
     EXPECT_LE(off.blocking_steps, off.instructions + 1);
-    EXPECT_GE(off.blocking_ms, 150.0 * static_cast<double>(off.blocking_steps - 1));
+    EXPECT_GE(off.blocking_ms, 600.0 * static_cast<double>(off.blocking_steps - 1));
     EXPECT_GE(offline.env.holds, 1u);
     EXPECT_EQ(offline.env.missed_steps[0], 0u) << "a waiting agent holds the step instead of missing it";
 }
