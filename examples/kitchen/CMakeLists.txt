@@ -8,6 +8,7 @@ add_library(i2a_kitchen
   src/environment.cpp
   src/episode.cpp
   src/judge.cpp
+  src/kind.cpp
   src/layout.cpp
   src/observation.cpp
   src/paths.cpp
