@@ -1,17 +1,22 @@
 #!/usr/bin/env bash
-# The main demo, each side its own process and the DDS vendor chosen at run time (no recompilation):
-#  1. the same i2a ping-pong across every pairing of the compiled-in vendors;
-#  2. the mission loop: `i2a planner` (a replay planner) on one vendor instructs `instructed_agent` (a point
+# The main demo:
+#  1. the kitchen: two chefs cook onion soup in Overcooked-AI's cramped room, each an agent over DDS
+#     (the kitchen's scripted planner and controller, roles split over chat), one 400-step episode
+#     run by `i2a run`; it prints the summary (score, soups served) and records the episode as a PNG;
+#  2. the same i2a ping-pong across every pairing of the compiled-in vendors, each side its own process;
+#  3. the mission loop: `i2a planner` (a replay planner) on one vendor instructs `instructed_agent` (a point
 #     world + the RSSM controller with seeded, untrained weights) on the other; the agent publishes
 #     observations and actions at control rate, reports stop events, and the planner answers each stop event
 #     with the next instruction. It ends after three instructions.
-#   examples/demo.sh [BUILD_DIR]        environment: I2A_DEMO_DOMAIN (default 42)
+#   examples/demo.sh [BUILD_DIR]        environment: I2A_DEMO_DOMAIN (default 42),
+#                                       I2A_DEMO_RECORD (default BUILD_DIR/kitchen_episode.png)
 set -euo pipefail
 build_dir=${1:-build}
 i2a="$build_dir/agent/i2a"
 agent="$build_dir/examples/instructed_agent"
 examples=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
 domain=${I2A_DEMO_DOMAIN:-42}
+record=${I2A_DEMO_RECORD:-$build_dir/kitchen_episode.png}
 for exe in "$i2a" "$agent"; do
   [[ -x $exe ]] || { echo "demo.sh: '$exe' is not built (build dir '$build_dir'; examples need -DI2A_BUILD_EXAMPLES=ON)" >&2; exit 2; }
 done
@@ -27,7 +32,11 @@ trap 'exit 130' INT TERM
 
 version=$("$i2a" --version)  # "i2a 0.1.0 (DDS vendors: cyclonedds fastdds)"
 vendors=$(echo "$version" | sed -n 's/.*DDS vendors: *\(.*\))/\1/p')
+read -r -a vendor_list <<<"$vendors"
 echo "== $version"
+echo "== kitchen: two chefs, decentralised chat, lock-step, 400 steps (examples/kitchen/two_agents.yaml)"
+# The summary goes to stdout, the progress and the recorded file's path to stderr.
+"$i2a" run "$examples/kitchen/two_agents.yaml" --vendor "${vendor_list[0]}" --domain "$domain" --record "$record"
 echo "== ping -> pong round trips, 12 KiB samples, every vendor pairing, each side its own process"
 for ping in $vendors; do
   for pong in $vendors; do
@@ -41,7 +50,6 @@ for ping in $vendors; do
 done
 
 # The planner takes the first compiled-in vendor, the agent the last: different ones when both are there.
-read -r -a vendor_list <<<"$vendors"
 planner_vendor=${vendor_list[0]}
 agent_vendor=${vendor_list[${#vendor_list[@]} - 1]}
 scenario="$examples/demo_scenario.yaml"
