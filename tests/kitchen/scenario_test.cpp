@@ -5,8 +5,12 @@
 
 #include <fstream>
 #include <map>
+#include <memory>
 #include <mutex>
+#include <optional>
+#include <set>
 #include <sstream>
+#include <stdexcept>
 
 #include "chat_server.hpp"
 #include "i2a/agent/run.hpp"
@@ -89,10 +93,13 @@ struct ChatLog {
 // Wraps the kitchen planner: records the inbox, and (when `talks`) also sends "still here" to the
 // partner on every advance in which the kitchen planner says nothing.
 class Tapped final : public planner::Planner {
-public:
+  public:
     Tapped(std::unique_ptr<planner::Planner> inner, std::string self, std::string partner, bool talks,
            std::shared_ptr<ChatLog> log)
-        : inner_(std::move(inner)), self_(std::move(self)), partner_(std::move(partner)), talks_(talks),
+        : inner_(std::move(inner)),
+          self_(std::move(self)),
+          partner_(std::move(partner)),
+          talks_(talks),
           log_(std::move(log)) {}
     std::string_view kind() const noexcept override { return inner_->kind(); }
     planner::AdvanceResult advance(const planner::PlannerContext& c) override {
@@ -108,7 +115,7 @@ public:
     planner::PlannerMetrics metrics() const override { return inner_->metrics(); }
     planner::PlannerState state() const override { return inner_->state(); }
 
-private:
+  private:
     void hear(const planner::PlannerContext& c) {
         std::lock_guard<std::mutex> lock(log_->mutex);
         for (const auto& m : c.inbox) {
@@ -228,7 +235,8 @@ TEST(KitchenScenario, LanguageModelPlannersInstructTheChefs) {
     const auto requests = server.requests();
     std::map<std::string, std::size_t> asked;
     for (const auto& q : requests) {
-        for (const char* chef : {"chef_0", "chef_1"}) asked[chef] += q.body.find(std::string("agent named ") + chef + ".") != std::string::npos;
+        for (const char* chef : {"chef_0", "chef_1"})
+            asked[chef] += q.body.find(std::string("agent named ") + chef + ".") != std::string::npos;
         EXPECT_NE(q.body.find("map (x right"), std::string::npos) << "the request carries the text state";
     }
     EXPECT_GE(asked["chef_0"], 1u);

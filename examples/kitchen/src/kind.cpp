@@ -54,7 +54,8 @@ agent::EnvironmentKind environment_kind() {
         c.layout = kitchen_config(s).layout;
         c.self = s.agents[i];
         c.partner = s.agents[1 - i];
-        c.chat = g.chat.mode == planner::ChatConfig::Mode::Centralised ? ChatMode::Centralised : ChatMode::Decentralised;
+        c.chat =
+            g.chat.mode == planner::ChatConfig::Mode::Centralised ? ChatMode::Centralised : ChatMode::Decentralised;
         c.hub = g.chat.hub;
         c.role = role_param(g, c.self);
         return std::make_unique<KitchenPlanner>(c);
