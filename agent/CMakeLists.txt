@@ -24,6 +24,7 @@ install(TARGETS i2a_agent EXPORT i2aTargets)
 install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 
 add_executable(i2a
+  cli/bench_agent_commands.cpp
   cli/controller_commands.cpp
   cli/env_commands.cpp
   cli/environments.cpp
@@ -36,6 +37,6 @@ add_executable(i2a
 target_include_directories(i2a PRIVATE cli)
 target_include_directories(i2a SYSTEM PRIVATE ${I2A_OPENCV_INCLUDE_DIR})
 target_link_libraries(i2a PRIVATE i2a::agent i2a::middleware i2a::planner_gateway i2a::kitchen i2a_bench_transport
-  i2a_bench_controller CLI11::CLI11 nlohmann_json::nlohmann_json ${I2A_OPENCV_LIBRARIES})
+  i2a_bench_controller i2a_bench_agent CLI11::CLI11 nlohmann_json::nlohmann_json ${I2A_OPENCV_LIBRARIES})
 i2a_target_warnings(i2a)
 install(TARGETS i2a)

@@ -14,6 +14,9 @@ std::atomic<bool>& stop_requested() {
     return flag;
 }
 
+/// bench async, bench lockstep, bench scaling (bench_agent_commands.cpp).
+void add_agent_bench_commands(CLI::App& bench, Action& action);
+
 }  // namespace i2a::cli
 
 namespace {
@@ -34,6 +37,7 @@ int main(int argc, char** argv) {
     i2a::cli::Action action;
     i2a::cli::add_transport_commands(app, *bench, action);
     i2a::cli::add_controller_commands(*bench, action);
+    i2a::cli::add_agent_bench_commands(*bench, action);
     i2a::cli::add_planner_commands(app, action);
     CLI::App* env = i2a::cli::add_env_commands(app, action);
     i2a::cli::add_run_commands(app, *env, action);

@@ -61,4 +61,8 @@ std::uint64_t raw_fastdds_pong(const PingPongOptions& options);
 std::unique_ptr<Pinger> make_raw_cyclonedds_pinger(const PingPongOptions& options);
 std::uint64_t raw_cyclonedds_pong(const PingPongOptions& options);
 
+/// The raw ping side of `vendor` ("fastdds" or "cyclonedds"). Throws i2a::Error when this build has
+/// no raw reference for it.
+std::unique_ptr<Pinger> make_raw_pinger(const std::string& vendor, const PingPongOptions& options);
+
 }  // namespace i2a::bench

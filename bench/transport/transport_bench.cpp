@@ -21,17 +21,6 @@ namespace {
 
 using namespace std::chrono_literals;
 
-std::unique_ptr<Pinger> raw_pinger([[maybe_unused]] const std::string& vendor,
-                                   [[maybe_unused]] const PingPongOptions& o) {
-#ifdef I2A_BENCH_RAW_FASTDDS
-    if (vendor == "fastdds") return make_raw_fastdds_pinger(o);
-#endif
-#ifdef I2A_BENCH_RAW_CYCLONEDDS
-    if (vendor == "cyclonedds") return make_raw_cyclonedds_pinger(o);
-#endif
-    throw Error("no raw reference for vendor '" + vendor + "' in this build");
-}
-
 std::vector<std::string> pong_argv(const std::string& exe, bool raw, const std::string& vendor,
                                    const PingPongOptions& o) {
     std::vector<std::string> argv{exe};
@@ -166,7 +155,7 @@ void run_round(const TransportBenchOptions& options, const std::string& ping_ven
     t.domain_id = options.domain_id;
     t.participant_name = "i2a-bench-ping";
     paths[0].pinger = make_i2a_pinger(t, pingpong_qos(paths[0].options.payload_bytes), paths[0].options);
-    if (paths.size() > 1) paths[1].pinger = raw_pinger(ping_vendor, paths[1].options);
+    if (paths.size() > 1) paths[1].pinger = make_raw_pinger(ping_vendor, paths[1].options);
     std::vector<std::uint64_t> pong_start(paths.size());
     for (std::size_t i = 0; i < paths.size(); ++i) {
         Path& p = paths[i];
@@ -262,6 +251,17 @@ nlohmann::json run_row(const TransportBenchOptions& options, const std::string& 
 }
 
 }  // namespace
+
+std::unique_ptr<Pinger> make_raw_pinger([[maybe_unused]] const std::string& vendor,
+                                        [[maybe_unused]] const PingPongOptions& o) {
+#ifdef I2A_BENCH_RAW_FASTDDS
+    if (vendor == "fastdds") return make_raw_fastdds_pinger(o);
+#endif
+#ifdef I2A_BENCH_RAW_CYCLONEDDS
+    if (vendor == "cyclonedds") return make_raw_cyclonedds_pinger(o);
+#endif
+    throw Error("no raw reference for vendor '" + vendor + "' in this build");
+}
 
 bool has_raw_reference([[maybe_unused]] const std::string& vendor) {
 #ifdef I2A_BENCH_RAW_FASTDDS

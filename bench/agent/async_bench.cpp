@@ -1,0 +1,204 @@
+// `i2a bench async`: online against offline planning against the controller alone.
+#include <algorithm>
+#include <functional>
+#include <thread>
+
+#include "agent_bench.hpp"
+#include "bench_support.hpp"
+#include "i2a/agent/run.hpp"
+#include "i2a/core/error.hpp"
+
+namespace i2a::bench {
+
+namespace {
+
+using nlohmann::json;
+
+// The paper's table "async" (Minecraft Diamond): online 37.5 env steps/s, offline 13.4.
+constexpr double paper_online_over_offline = 2.8;
+constexpr double target_online_over_controller_only = 0.95;
+
+struct ModeRun {
+    std::string name;
+    std::string yaml;
+    agent::RunReport report;
+    std::string error;
+};
+
+// One agent `a0`: the tiny learned controller, a replay planner from `replay_file` and the stop timer.
+std::string agent_yaml(const std::string& replay_file, const std::string& stop) {
+    return "agents:\n  - id: a0\n    planner: {kind: replay, file: " + replay_file + "}\n    stop: " + stop + "\n";
+}
+
+std::string replay_text(const planner::LatencyModel& advance, std::uint64_t seed) {
+    return "loop: true\nadvance_latency: " + latency_yaml(advance) + "\nemit_latency: 0ms\nlatency_seed: " +
+           std::to_string(seed) + "\ninstructions: [go to the goal, go right, go up, go left]\n";
+}
+
+json latency_json(const planner::LatencyStats& s) {
+    return json{{"count", s.count}, {"mean", s.mean}, {"p95", s.p95}, {"max", s.max}};
+}
+
+json mode_json(const ModeRun& m) {
+    const agent::RunReport& r = m.report;
+    json j{{"steps", r.env.steps},         {"steps_per_s", r.env.steps_per_s}, {"wall_s", r.wall_s},
+           {"holds", r.env.holds},         {"hold_ms", r.env.hold_ms},         {"interrupted", r.interrupted}};
+    j["missed_steps"] = r.env.missed_steps.empty() ? 0 : r.env.missed_steps.front();
+    if (!r.agents.empty()) {
+        const agent::AgentMetrics& a = r.agents.front();
+        j["instructions"] = a.instructions;
+        j["stop_events"] = a.stop_events;
+        j["staleness_steps"] = latency_json(a.staleness);
+        j["blocking_steps"] = a.blocking_steps;
+        j["blocking_ms"] = a.blocking_ms;
+        j["controller"] = a.controller;
+        if (a.planner) {
+            j["planner_advance_ms"] = latency_json(a.planner->advance_ms);
+            j["planner_emit_ms"] = latency_json(a.planner->emit_ms);
+        }
+    }
+    return j;
+}
+
+}  // namespace
+
+json run_async_bench(const AsyncBenchOptions& o, std::ostream* progress) {
+    if (o.instructions < 2) throw ConfigError("", 0, "--instructions", "must be at least 2");
+    if (o.steps_per_instruction < 1) throw ConfigError("", 0, "--steps-per-instruction", "must be at least 1");
+    check_domains(o.domain_id, 3);
+    const std::string vendor = resolve_vendor(o.vendor);
+    const std::uint64_t horizon = o.instructions * o.steps_per_instruction;
+    const std::string n = std::to_string(o.steps_per_instruction);
+    const std::string timer_stop = "{threshold: 1.0, min_steps: " + n + ", max_steps: " + n + "}";
+
+    ScratchDir dir("async");
+    const std::string online_file = dir.write("online.yaml", replay_text(o.online_latency, o.latency_seed));
+    const std::string offline_file = dir.write("offline.yaml", replay_text(o.offline_latency, o.latency_seed));
+    const std::string only_file = dir.write("controller_only.yaml", "loop: true\ninstructions: [go to the goal]\n");
+
+    PointRun head{vendor, o.domain_id, o.control_period, horizon, "online", std::chrono::seconds(1)};
+    std::vector<ModeRun> runs(3);
+    runs[0].name = "online";
+    runs[0].yaml = point_scenario_head(head) + agent_yaml(online_file, timer_stop);
+    head.domain_id = o.domain_id + 1;
+    head.planning = "offline";
+    runs[1].name = "offline";
+    runs[1].yaml = point_scenario_head(head) + agent_yaml(offline_file, timer_stop);
+    head.domain_id = o.domain_id + 2;
+    head.planning = "online";
+    runs[2].name = "controller_only";
+    // One instruction that never ends: the controller never waits and never goes without one.
+    runs[2].yaml = point_scenario_head(head) + agent_yaml(only_file, "{threshold: 1.0}");
+
+    const agent::EnvironmentRegistry registry = agent::EnvironmentRegistry::builtin();
+    std::vector<agent::Scenario> scenarios;
+    for (ModeRun& m : runs) scenarios.push_back(agent::load_scenario(dir.write(m.name + ".scenario.yaml", m.yaml), registry));
+
+    if (progress != nullptr) {
+        *progress << "bench async: " << vendor << ", online, offline and controller-only at once, " << horizon
+                  << " lock-steps each (" << o.instructions << " instructions of " << o.steps_per_instruction
+                  << " steps), shortest step " << fixed(static_cast<double>(o.control_period.count()) / 1e6, 3)
+                  << " ms" << std::endl;
+    }
+    std::vector<std::thread> threads;
+    for (std::size_t i = 0; i < runs.size(); ++i) {
+        threads.emplace_back([&, i] {
+            try {
+                agent::RunOptions ro;
+                ro.timeout = o.timeout;
+                runs[i].report = agent::run_scenario(scenarios[i], registry, ro);
+                if (!runs[i].report.error.empty()) runs[i].error = runs[i].report.error;
+            } catch (const std::exception& e) {
+                runs[i].error = e.what();
+            }
+        });
+    }
+    for (std::thread& t : threads) t.join();
+    for (const ModeRun& m : runs) {
+        if (!m.error.empty()) throw Error("bench async: the " + m.name + " run failed: " + m.error);
+        if (m.report.agents.empty() || m.report.env.steps < 2) {
+            throw Error("bench async: the " + m.name + " run made fewer than two steps");
+        }
+        if (progress != nullptr) {
+            *progress << "  " << m.name << ": " << m.report.env.steps << " steps, "
+                      << fixed(m.report.env.steps_per_s, 2) << " steps/s, " << fixed(m.report.wall_s, 1) << " s"
+                      << std::endl;
+        }
+    }
+
+    const agent::AgentMetrics& on = runs[0].report.agents.front();
+    const agent::AgentMetrics& off = runs[1].report.agents.front();
+    const double online = runs[0].report.env.steps_per_s;
+    const double offline = runs[1].report.env.steps_per_s;
+    const double only = runs[2].report.env.steps_per_s;
+    json j;
+    j["vendor"] = vendor;
+    j["online_steps_per_s"] = online;
+    j["offline_steps_per_s"] = offline;
+    j["controller_only_steps_per_s"] = only;
+    j["online_over_controller_only"] = only > 0 ? online / only : 0.0;
+    j["online_over_offline"] = offline > 0 ? online / offline : 0.0;
+    j["staleness_mean"] = on.staleness.mean;
+    j["staleness_count"] = on.staleness.count;
+    j["blocking_steps_mean"] = off.instructions > 0 ? static_cast<double>(off.blocking_steps) / off.instructions : 0.0;
+    j["blocking_ms_mean"] = off.blocking_steps > 0 ? off.blocking_ms / static_cast<double>(off.blocking_steps) : 0.0;
+    j["target_online_over_controller_only"] = target_online_over_controller_only;
+    j["target_online_over_offline"] = paper_online_over_offline;
+    j["paper"] = json{{"online_steps_per_s", 37.5}, {"offline_steps_per_s", 13.4}, {"staleness_mean", 51.2},
+                      {"blocking_steps_mean", 35.4}};
+    j["control_period_ms"] = static_cast<double>(o.control_period.count()) / 1e6;
+    j["steps_per_instruction"] = o.steps_per_instruction;
+    j["instructions"] = o.instructions;
+    j["latency_model_ms"] = json{{"online", {{"mean", o.online_latency.mean.count()}, {"p95", o.online_latency.p95.count()}}},
+                                 {"offline", {{"mean", o.offline_latency.mean.count()}, {"p95", o.offline_latency.p95.count()}}}};
+    j["modes"] = json{{"online", mode_json(runs[0])}, {"offline", mode_json(runs[1])}, {"controller_only", mode_json(runs[2])}};
+    j["notes"] = json{
+        {"setup",
+         "one point-world agent, the tiny learned controller with seeded random weights (its stop head is never "
+         "heeded: threshold 1), lock-step with a shortest step of control_period_ms (1/37.5 s), so the environment "
+         "steps at 37.5/s unless the agent holds a step; each instruction ends after steps_per_instruction steps "
+         "(stop timer). The three runs go at the same time, each on its own DDS domain."},
+        {"online_steps_per_s",
+         "environment steps/s, (N - 1) / (t_last - t_first), of the run with online planning: a replay planner "
+         "whose advance sleeps a log-normal latency (latency_model_ms.online, whole milliseconds), emit answers at "
+         "once from the latest draft"},
+        {"offline_steps_per_s",
+         "the same with offline planning: when an instruction is due the planner runs advance (log-normal "
+         "latency_model_ms.offline) then emit while the agent waits and the environment holds the step"},
+        {"controller_only_steps_per_s",
+         "the same agent and environment with one instruction that never ends: no stop, no planner wait"},
+        {"staleness_mean", "online: mean steps from a stop event to the step that consumes the next instruction"},
+        {"blocking_steps_mean", "offline: steps spent waiting for an instruction, divided by instructions consumed"},
+        {"ratios", "online_over_controller_only = online / controller-only (target >= 0.95); online_over_offline = "
+                   "online / offline (the paper's 2.8)"},
+        {"stability",
+         "each run takes instructions x steps_per_instruction steps; the offline time per instruction is dominated "
+         "by the latency draw (coefficient of variation about 0.36), so over 56 instructions the mean wait, and "
+         "with it the ratio, has a sampling error of about 3%"}};
+    return j;
+}
+
+std::string format_async_bench(const json& r) {
+    std::vector<std::vector<std::string>> rows;
+    for (const char* m : {"online", "offline", "controller_only"}) {
+        const json& x = r["modes"][m];
+        rows.push_back({m, fixed(x["steps_per_s"].get<double>(), 2), std::to_string(x.value("instructions", 0ull)),
+                        fixed(x["staleness_steps"]["mean"].get<double>(), 1),
+                        std::to_string(x["blocking_steps"].get<std::uint64_t>()),
+                        x.contains("planner_advance_ms") ? fixed(x["planner_advance_ms"]["mean"].get<double>(), 1) : "-",
+                        std::to_string(x["steps"].get<std::uint64_t>())});
+    }
+    std::string out = "i2a bench async (" + r["vendor"].get<std::string>() + ", lock-step, shortest step " +
+                      fixed(r["control_period_ms"].get<double>(), 2) + " ms, " +
+                      std::to_string(r["steps_per_instruction"].get<std::uint64_t>()) + " steps per instruction)\n";
+    out += text_table({"mode", "steps/s", "instructions", "staleness", "blocking steps", "advance ms", "steps"}, rows);
+    out += "online / controller-only " + fixed(r["online_over_controller_only"].get<double>(), 3) + " (target >= " +
+           fixed(r["target_online_over_controller_only"].get<double>(), 2) + ")\n";
+    out += "online / offline         " + fixed(r["online_over_offline"].get<double>(), 3) + " (paper " +
+           fixed(r["target_online_over_offline"].get<double>(), 1) + ")\n";
+    out += "staleness mean " + fixed(r["staleness_mean"].get<double>(), 1) + " steps (paper 51.2), blocking steps mean " +
+           fixed(r["blocking_steps_mean"].get<double>(), 1) + " (paper 35.4)\n";
+    return out;
+}
+
+}  // namespace i2a::bench
