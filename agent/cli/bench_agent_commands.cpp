@@ -85,12 +85,14 @@ void add_lockstep(CLI::App& bench_cmd, Action& action) {
     CLI::App* cmd = bench_cmd.add_subcommand(
         "lockstep", "Highest lock-step rate of environment + one agent, one and two processes, next to the raw RTT");
     cmd->add_option("--vendor", f.options.vendors, "Vendors (default: every compiled-in one with a raw reference)");
-    cmd->add_option("--steps", f.options.steps, "Lock-steps per row")->check(CLI::Range(2, 100000000))->capture_default_str();
+    cmd->add_option("--steps", f.options.steps, "Lock-steps per run")->check(CLI::Range(2, 100000000))->capture_default_str();
+    cmd->add_option("--rounds", f.options.rounds, "Runs per row, fresh processes each (rows give the median)")
+        ->check(CLI::Range(1, 100))->capture_default_str();
     cmd->add_option("--rtt-count", f.options.rtt_count, "Raw round trips per vendor")->check(CLI::Range(10, 1000000))
         ->capture_default_str();
     cmd->add_option("--domain", f.options.domain_id, "First DDS domain (three per vendor)")
         ->check(CLI::Range(0, mw::max_domain_id))->capture_default_str();
-    cmd->add_option("--seconds", f.timeout_s, "At most this many seconds per row (a row cut short fails)")
+    cmd->add_option("--seconds", f.timeout_s, "At most this many seconds per run (a run cut short fails)")
         ->check(CLI::PositiveNumber)->capture_default_str();
     on_chosen(*cmd, action, f.json, [] {
         bench::LockstepBenchOptions o = f.options;

@@ -53,14 +53,16 @@ std::string format_async_bench(const nlohmann::json& result);
 struct LockstepBenchOptions {
     std::string self_exe;               ///< the `i2a` executable (started as `agent` and `bench raw-pong`)
     std::vector<std::string> vendors;   ///< empty: every compiled-in vendor that has a raw reference
-    std::uint64_t steps = 4000;         ///< lock-steps per row
+    std::uint64_t steps = 10000;        ///< lock-steps per run
+    int rounds = 3;                     ///< runs per row (fresh processes each); rows give the median
     int rtt_count = 2000;               ///< raw round trips per vendor
     std::int32_t domain_id = 96;        ///< one domain per row from here
     std::chrono::nanoseconds timeout{std::chrono::seconds(60)};  ///< per row
 };
 
 /// Returns {"rows": [{vendor, processes, steps_per_s, raw_rtt_us, raw_rtt_bound_steps_per_s,
-/// steps, missed_steps, ...}], "target_steps_per_s", "notes"}. Throws i2a::Error when a row fails.
+/// fraction_of_bound, rounds_steps_per_s, ...}], "target_steps_per_s", "notes"}; figures are medians
+/// over the rounds. Throws i2a::Error when a run fails.
 nlohmann::json run_lockstep_bench(const LockstepBenchOptions& options, std::ostream* progress);
 std::string format_lockstep_bench(const nlohmann::json& result);
 
@@ -75,7 +77,7 @@ struct ScalingBenchOptions {
     std::vector<int> agents{2, 4, 8, 16, 32};
     std::vector<std::string> chat_modes{"decentralised", "hub"};
     std::chrono::nanoseconds control_period{std::chrono::milliseconds(20)};
-    double seconds = 5.0;         ///< stepping time per row at the control period (the horizon)
+    double seconds = 8.0;         ///< stepping time per row at the control period (the horizon)
     std::int32_t domain_id = 100;  ///< one domain per row from here
     std::chrono::nanoseconds timeout{std::chrono::seconds(90)};  ///< per row
 };

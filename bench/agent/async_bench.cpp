@@ -30,8 +30,9 @@ std::string agent_yaml(const std::string& replay_file, const std::string& stop) 
     return "agents:\n  - id: a0\n    planner: {kind: replay, file: " + replay_file + "}\n    stop: " + stop + "\n";
 }
 
-std::string replay_text(const planner::LatencyModel& advance, std::uint64_t seed) {
-    return "loop: true\nadvance_latency: " + latency_yaml(advance) + "\nemit_latency: 0ms\nlatency_seed: " +
+std::string replay_text(const planner::LatencyModel& advance, const planner::LatencyModel& emit, std::uint64_t seed) {
+    return "loop: true\nadvance_latency: " + latency_yaml(advance) + "\nemit_latency: " + latency_yaml(emit) +
+           "\nlatency_seed: " +
            std::to_string(seed) + "\ninstructions: [go to the goal, go right, go up, go left]\n";
 }
 
@@ -72,8 +73,12 @@ json run_async_bench(const AsyncBenchOptions& o, std::ostream* progress) {
     const std::string timer_stop = "{threshold: 1.0, min_steps: " + n + ", max_steps: " + n + "}";
 
     ScratchDir dir("async");
-    const std::string online_file = dir.write("online.yaml", replay_text(o.online_latency, o.latency_seed));
-    const std::string offline_file = dir.write("offline.yaml", replay_text(o.offline_latency, o.latency_seed));
+    // Online, every call is a model call (the background advance and the emit a stop asks for);
+    // offline, the one serial planner step per instruction is (advance, then an emit from its draft).
+    const std::string online_file =
+        dir.write("online.yaml", replay_text(o.online_latency, o.online_latency, o.latency_seed));
+    const std::string offline_file =
+        dir.write("offline.yaml", replay_text(o.offline_latency, planner::LatencyModel{}, o.latency_seed));
     const std::string only_file = dir.write("controller_only.yaml", "loop: true\ninstructions: [go to the goal]\n");
 
     PointRun head{vendor, o.domain_id, o.control_period, horizon, "online", std::chrono::seconds(1)};
@@ -141,7 +146,9 @@ json run_async_bench(const AsyncBenchOptions& o, std::ostream* progress) {
     j["staleness_mean"] = on.staleness.mean;
     j["staleness_count"] = on.staleness.count;
     j["blocking_steps_mean"] = off.instructions > 0 ? static_cast<double>(off.blocking_steps) / off.instructions : 0.0;
-    j["blocking_ms_mean"] = off.blocking_steps > 0 ? off.blocking_ms / static_cast<double>(off.blocking_steps) : 0.0;
+    j["blocking_ms_mean"] = off.instructions > 0 ? off.blocking_ms / static_cast<double>(off.instructions) : 0.0;
+    j["blocking_periods_mean"] =
+        j["blocking_ms_mean"].get<double>() / (static_cast<double>(o.control_period.count()) / 1e6);
     j["target_online_over_controller_only"] = target_online_over_controller_only;
     j["target_online_over_offline"] = paper_online_over_offline;
     j["paper"] = json{{"online_steps_per_s", 37.5}, {"offline_steps_per_s", 13.4}, {"staleness_mean", 51.2},
@@ -160,15 +167,20 @@ json run_async_bench(const AsyncBenchOptions& o, std::ostream* progress) {
          "(stop timer). The three runs go at the same time, each on its own DDS domain."},
         {"online_steps_per_s",
          "environment steps/s, (N - 1) / (t_last - t_first), of the run with online planning: a replay planner "
-         "whose advance sleeps a log-normal latency (latency_model_ms.online, whole milliseconds), emit answers at "
-         "once from the latest draft"},
+         "whose advance (in the background) and emit (on a stop event) each sleep a log-normal latency "
+         "(latency_model_ms.online, whole milliseconds: the latency model takes milliseconds)"},
         {"offline_steps_per_s",
          "the same with offline planning: when an instruction is due the planner runs advance (log-normal "
-         "latency_model_ms.offline) then emit while the agent waits and the environment holds the step"},
+         "latency_model_ms.offline) then emit (no latency of its own) while the agent waits and the environment "
+         "holds the step"},
         {"controller_only_steps_per_s",
          "the same agent and environment with one instruction that never ends: no stop, no planner wait"},
         {"staleness_mean", "online: mean steps from a stop event to the step that consumes the next instruction"},
-        {"blocking_steps_mean", "offline: steps spent waiting for an instruction, divided by instructions consumed"},
+        {"blocking_steps_mean",
+         "offline: the runtime's blocking_steps (steps at which the controller waited for an instruction) divided by "
+         "instructions consumed; in lock-step the environment holds the step, so this is 1 per instruction, and "
+         "blocking_periods_mean = (wait time per instruction, blocking_ms_mean) / control period is the number of "
+         "control steps the wait would have taken (the paper's 35.4)"},
         {"ratios", "online_over_controller_only = online / controller-only (target >= 0.95); online_over_offline = "
                    "online / offline (the paper's 2.8)"},
         {"stability",
@@ -197,7 +209,9 @@ std::string format_async_bench(const json& r) {
     out += "online / offline         " + fixed(r["online_over_offline"].get<double>(), 3) + " (paper " +
            fixed(r["target_online_over_offline"].get<double>(), 1) + ")\n";
     out += "staleness mean " + fixed(r["staleness_mean"].get<double>(), 1) + " steps (paper 51.2), blocking steps mean " +
-           fixed(r["blocking_steps_mean"].get<double>(), 1) + " (paper 35.4)\n";
+           fixed(r["blocking_steps_mean"].get<double>(), 1) + ", blocking wait " +
+           fixed(r["blocking_ms_mean"].get<double>(), 0) + " ms = " + fixed(r["blocking_periods_mean"].get<double>(), 1) +
+           " control periods per instruction (paper: 35.4 blocking steps)\n";
     return out;
 }
 

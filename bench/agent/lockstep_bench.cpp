@@ -45,22 +45,6 @@ std::string scenario_text(const std::string& vendor, std::int32_t domain, std::u
            "}\n    stop: {threshold: 1.0}\n";
 }
 
-json row_json(const std::string& vendor, int processes, const agent::RunReport& r, const RttSummary& raw) {
-    json j{{"vendor", vendor},
-           {"processes", processes},
-           {"steps_per_s", r.env.steps_per_s},
-           {"steps", r.env.steps},
-           {"raw_rtt_us", raw.median_us},
-           {"raw_rtt_p99_us", raw.p99_us},
-           {"raw_rtt_bound_steps_per_s", raw.median_us > 0 ? 1e6 / raw.median_us : 0.0},
-           {"resends", r.env.resends},
-           {"wall_s", r.wall_s}};
-    j["missed_steps"] = r.env.missed_steps.empty() ? 0 : r.env.missed_steps.front();
-    j["controller"] = r.agents.empty() ? std::string() : r.agents.front().controller;
-    j["fraction_of_bound"] = raw.median_us > 0 ? r.env.steps_per_s * raw.median_us / 1e6 : 0.0;
-    return j;
-}
-
 void check(const agent::RunReport& r, const std::string& what) {
     if (!r.error.empty()) throw Error("bench lockstep: " + what + ": " + r.error);
     if (r.interrupted) throw Error("bench lockstep: " + what + ": did not finish within the timeout");
@@ -71,6 +55,7 @@ void check(const agent::RunReport& r, const std::string& what) {
 
 json run_lockstep_bench(const LockstepBenchOptions& o, std::ostream* progress) {
     if (o.steps < 2) throw ConfigError("", 0, "--steps", "must be at least 2");
+    if (o.rounds < 1) throw ConfigError("", 0, "--rounds", "must be at least 1");
     if (o.self_exe.empty()) throw Error("bench lockstep: the i2a executable is not known");
     std::vector<std::string> vendors = o.vendors;
     if (vendors.empty()) {
@@ -86,51 +71,83 @@ json run_lockstep_bench(const LockstepBenchOptions& o, std::ostream* progress) {
     const agent::EnvironmentRegistry registry = agent::EnvironmentRegistry::builtin();
     ScratchDir dir("lockstep");
     const std::string replay = dir.write("replay.yaml", "loop: true\ninstructions: [go to the goal]\n");
+    agent::RunOptions ro;
+    ro.timeout = o.timeout;
     json rows = json::array();
     std::int32_t domain = o.domain_id;
     for (const std::string& vendor : vendors) {
-        const RttSummary raw = raw_round_trip(o, vendor, domain++);
-        if (progress != nullptr) {
-            *progress << "bench lockstep: " << vendor << " raw round trip " << fixed(raw.median_us, 1) << " us median"
-                      << std::endl;
-        }
-        agent::RunOptions ro;
-        ro.timeout = o.timeout;
-
-        const std::string one_path = dir.write(vendor + "_one.yaml", scenario_text(vendor, domain++, o.steps, replay));
-        const agent::RunReport one = agent::run_scenario(agent::load_scenario(one_path, registry), registry, ro);
-        check(one, vendor + " in one process");
-        rows.push_back(row_json(vendor, 1, one, raw));
-        if (progress != nullptr) {
-            *progress << "bench lockstep: " << vendor << " one process " << fixed(one.env.steps_per_s, 0) << " steps/s"
-                      << std::endl;
-        }
-
-        const std::string two_path = dir.write(vendor + "_two.yaml", scenario_text(vendor, domain++, o.steps, replay));
+        const std::int32_t d = domain;
+        domain += 3;
+        const std::string one_path = dir.write(vendor + "_one.yaml", scenario_text(vendor, d + 1, o.steps, replay));
+        const std::string two_path = dir.write(vendor + "_two.yaml", scenario_text(vendor, d + 2, o.steps, replay));
+        const agent::Scenario one_scenario = agent::load_scenario(one_path, registry);
         const agent::Scenario two_scenario = agent::load_scenario(two_path, registry);
-        ChildProcess agent_process({o.self_exe, "agent", two_path, "--agent", "a0", "--quiet"}, true);
-        const agent::RunReport two = agent::run_environment(two_scenario, registry, ro);
-        // The environment's end-of-run status (best effort, said five times) ends the agent process;
-        // when it missed all five, SIGTERM ends it as Ctrl-C would (exit 130). The figures are the
-        // environment's and stand either way; the row says how the agent ended.
-        std::optional<int> code = agent_process.wait(10s);
-        const bool heard_end = code.has_value();
-        if (!code) code = agent_process.terminate(5s);
-        check(two, vendor + " in two processes");
-        if (*code != 0 && !(!heard_end && *code == 130)) {
-            throw Error("bench lockstep: the agent process exited with code " + std::to_string(*code));
+        // Per round: the raw round trip, then one process, then two, each with fresh participants.
+        std::vector<double> raw_us, raw_p99_us, one_rate, two_rate;
+        std::uint64_t missed = 0, resends = 0, unheard_ends = 0;
+        std::string controller;
+        for (int round = 0; round < o.rounds; ++round) {
+            const RttSummary raw = raw_round_trip(o, vendor, d);
+            raw_us.push_back(raw.median_us);
+            raw_p99_us.push_back(raw.p99_us);
+
+            const agent::RunReport one = agent::run_scenario(one_scenario, registry, ro);
+            check(one, vendor + " in one process");
+            one_rate.push_back(one.env.steps_per_s);
+            controller = one.agents.empty() ? std::string() : one.agents.front().controller;
+
+            ChildProcess agent_process({o.self_exe, "agent", two_path, "--agent", "a0", "--quiet"}, true);
+            const agent::RunReport two = agent::run_environment(two_scenario, registry, ro);
+            // The environment's end-of-run status (best effort, said five times) ends the agent
+            // process; when it missed all five, SIGTERM ends it as Ctrl-C would (exit 130). The
+            // figures are the environment's and stand either way; the row counts such ends.
+            std::optional<int> code = agent_process.wait(10s);
+            const bool heard_end = code.has_value();
+            if (!code) code = agent_process.terminate(5s);
+            check(two, vendor + " in two processes");
+            if (*code != 0 && !(!heard_end && *code == 130)) {
+                throw Error("bench lockstep: the agent process exited with code " + std::to_string(*code));
+            }
+            unheard_ends += heard_end ? 0 : 1;
+            two_rate.push_back(two.env.steps_per_s);
+            for (const agent::RunReport* r : {&one, &two}) {
+                for (std::uint64_t m : r->env.missed_steps) missed += m;
+                resends += r->env.resends;
+            }
+            if (progress != nullptr) {
+                *progress << "bench lockstep: " << vendor << " round " << round + 1 << "/" << o.rounds << ": raw "
+                          << fixed(raw.median_us, 1) << " us, one process " << fixed(one.env.steps_per_s, 0)
+                          << " steps/s, two processes " << fixed(two.env.steps_per_s, 0) << " steps/s" << std::endl;
+            }
         }
-        json row = row_json(vendor, 2, two, raw);
-        row["agent_end"] = heard_end ? "end of run heard" : "terminated: it missed the end-of-run status";
-        rows.push_back(std::move(row));
-        if (progress != nullptr) {
-            *progress << "bench lockstep: " << vendor << " two processes " << fixed(two.env.steps_per_s, 0)
-                      << " steps/s" << std::endl;
+        const double rtt = quantile(raw_us, 0.5);
+        for (int processes : {1, 2}) {
+            const std::vector<double>& rates = processes == 1 ? one_rate : two_rate;
+            const double rate = quantile(rates, 0.5);
+            json row{{"vendor", vendor},
+                     {"processes", processes},
+                     {"steps_per_s", rate},
+                     {"rounds_steps_per_s", rates},
+                     {"raw_rtt_us", rtt},
+                     {"rounds_raw_rtt_us", raw_us},
+                     {"raw_rtt_p99_us", quantile(raw_p99_us, 0.5)},
+                     {"raw_rtt_bound_steps_per_s", rtt > 0 ? 1e6 / rtt : 0.0},
+                     {"fraction_of_bound", rtt > 0 ? rate * rtt / 1e6 : 0.0},
+                     {"steps", o.steps},
+                     {"controller", controller}};
+            if (processes == 2) {
+                row["agent_ends_unheard"] = unheard_ends;
+            } else {
+                row["missed_steps_all_rows"] = missed;
+                row["resends_all_rows"] = resends;
+            }
+            rows.push_back(std::move(row));
         }
     }
     json j;
     j["rows"] = rows;
     j["steps"] = o.steps;
+    j["rounds"] = o.rounds;
     j["target_steps_per_s"] = target_two_process_steps_per_s;
     j["notes"] = json{
         {"steps_per_s",
@@ -145,6 +162,12 @@ json run_lockstep_bench(const LockstepBenchOptions& o, std::ostream* progress) {
          "median round trip of bench/transport's raw vendor ping-pong (64 B, reliable, keep-last 1, a pong process), "
          "measured in the same run; raw_rtt_bound_steps_per_s = 1e6 / raw_rtt_us, since one lock-step is one "
          "observation out and one action back"},
+        {"rounds",
+         "each figure is the median over `rounds` rounds; a round measures the raw round trip, then one process, "
+         "then two, each with fresh participants and processes (rounds_* hold every round's figure)"},
+        {"one_process_bound",
+         "the raw bound is a cross-process round trip: in one process the vendors deliver without it, so a "
+         "one-process row may exceed it"},
         {"target", "two processes >= target_steps_per_s"}};
     return j;
 }
@@ -155,12 +178,12 @@ std::string format_lockstep_bench(const json& r) {
         rows.push_back({x["vendor"].get<std::string>(), std::to_string(x["processes"].get<int>()),
                         fixed(x["steps_per_s"].get<double>(), 0), fixed(x["raw_rtt_us"].get<double>(), 1),
                         fixed(x["raw_rtt_bound_steps_per_s"].get<double>(), 0),
-                        fixed(x["fraction_of_bound"].get<double>(), 2), std::to_string(x["missed_steps"].get<std::uint64_t>())});
+                        fixed(x["fraction_of_bound"].get<double>(), 2), std::to_string(x["rounds_steps_per_s"].size())});
     }
     std::string out = "i2a bench lockstep (" + std::to_string(r["steps"].get<std::uint64_t>()) +
-                      " lock-steps per row, target >= " + fixed(r["target_steps_per_s"].get<double>(), 0) +
+                      " lock-steps per run, medians of rounds, target >= " + fixed(r["target_steps_per_s"].get<double>(), 0) +
                       " steps/s across two processes)\n";
-    out += text_table({"vendor", "processes", "steps/s", "raw rtt us", "bound steps/s", "of bound", "missed"}, rows);
+    out += text_table({"vendor", "processes", "steps/s", "raw rtt us", "bound steps/s", "of bound", "rounds"}, rows);
     return out;
 }
 

@@ -69,7 +69,7 @@ TEST(BenchAgent, AsyncReportsEveryModeAndItsRatios) {
 }
 
 TEST(BenchAgent, LockstepHasARowPerVendorAndProcessCount) {
-    const json j = bench_json("lockstep --steps 200 --rtt-count 50 --domain 223 --seconds 60");
+    const json j = bench_json("lockstep --steps 200 --rounds 1 --rtt-count 50 --domain 223 --seconds 60");
     ASSERT_TRUE(j.contains("rows")) << j.dump();
     expect_positive(j, "target_steps_per_s", "lockstep");
     std::size_t raw_vendors = 0;
