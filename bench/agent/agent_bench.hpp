@@ -3,10 +3,9 @@
 // each figure printed next to its reference and its target. Nothing here asserts on time.
 #pragma once
 
-#include <nlohmann/json.hpp>
-
 #include <chrono>
 #include <cstdint>
+#include <nlohmann/json.hpp>
 #include <ostream>
 #include <string>
 #include <vector>
@@ -20,12 +19,12 @@ namespace i2a::bench {
 /// with the `tiny` learned controller (seeded random weights) runs in lock-step with a shortest step
 /// of `control_period`, so the environment steps at that rate unless the agent holds it; every
 /// instruction ends after `steps_per_instruction` steps (the stop timer; the stop head is never
-/// heeded); a replay planner stands in for the VLM with a log-normal advance latency. The three
-/// runs go at the same time, each on its own DDS domain, so that whatever the shared machine does
-/// hits them alike.
+/// heeded); a replay planner stands in for the VLM with log-normal call latencies (online: advance
+/// and emit; offline: the advance of its one serial step). The three runs go at the same time, each
+/// on its own DDS domain, so that whatever the shared machine does hits them alike.
 struct AsyncBenchOptions {
-    std::string vendor;            ///< empty: the first compiled-in vendor
-    std::int32_t domain_id = 93;   ///< online on this domain, offline on +1, controller-only on +2
+    std::string vendor;           ///< empty: the first compiled-in vendor
+    std::int32_t domain_id = 93;  ///< online on this domain, offline on +1, controller-only on +2
     std::chrono::nanoseconds control_period{26'666'667};  ///< 1 / 37.5 s
     std::uint64_t steps_per_instruction = 25;
     /// Offline instructions to wait for; the online and controller-only runs take as many steps as
@@ -51,12 +50,12 @@ std::string format_async_bench(const nlohmann::json& result);
 /// vendor, next to the raw vendor ping-pong round trip measured in the same run (the bound: a
 /// lock-step is one observation out and one action back).
 struct LockstepBenchOptions {
-    std::string self_exe;               ///< the `i2a` executable (started as `agent` and `bench raw-pong`)
-    std::vector<std::string> vendors;   ///< empty: every compiled-in vendor that has a raw reference
-    std::uint64_t steps = 10000;        ///< lock-steps per run
-    int rounds = 3;                     ///< runs per row (fresh processes each); rows give the median
-    int rtt_count = 2000;               ///< raw round trips per vendor
-    std::int32_t domain_id = 96;        ///< one domain per row from here
+    std::string self_exe;              ///< the `i2a` executable (started as `agent` and `bench raw-pong`)
+    std::vector<std::string> vendors;  ///< empty: every compiled-in vendor that has a raw reference
+    std::uint64_t steps = 10000;       ///< lock-steps per run
+    int rounds = 3;                    ///< runs per row (fresh processes each); rows give the median
+    int rtt_count = 2000;              ///< raw round trips per vendor
+    std::int32_t domain_id = 96;       ///< one domain per row from here
     std::chrono::nanoseconds timeout{std::chrono::seconds(60)};  ///< per row
 };
 
@@ -70,14 +69,15 @@ std::string format_lockstep_bench(const nlohmann::json& result);
 /// batched pass), lock-step with a shortest step of `control_period`, whose planners chat every
 /// round: decentralised (each agent writes one message per round to the next agent of a ring) and
 /// hub (the hub writes to all each round, every spoke answers the hub each round). The planners are
-/// the benchmark's own, a replay-like planner that also records, for every chat message it is
-/// handed, the rounds between the sender's round and the round at which it was handed over.
+/// the benchmark's own (the point world's `environment` planner, replaced): one instruction that
+/// never ends, a message on every advance, and a log of the rounds between each handed message's
+/// round (the sender's step) and the step of the planner call it was handed to.
 struct ScalingBenchOptions {
     std::string vendor;  ///< empty: the first compiled-in vendor
     std::vector<int> agents{2, 4, 8, 16, 32};
     std::vector<std::string> chat_modes{"decentralised", "hub"};
     std::chrono::nanoseconds control_period{std::chrono::milliseconds(20)};
-    double seconds = 8.0;         ///< stepping time per row at the control period (the horizon)
+    double seconds = 8.0;          ///< stepping time per row at the control period (the horizon)
     std::int32_t domain_id = 100;  ///< one domain per row from here
     std::chrono::nanoseconds timeout{std::chrono::seconds(90)};  ///< per row
 };

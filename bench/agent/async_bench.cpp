@@ -32,8 +32,7 @@ std::string agent_yaml(const std::string& replay_file, const std::string& stop) 
 
 std::string replay_text(const planner::LatencyModel& advance, const planner::LatencyModel& emit, std::uint64_t seed) {
     return "loop: true\nadvance_latency: " + latency_yaml(advance) + "\nemit_latency: " + latency_yaml(emit) +
-           "\nlatency_seed: " +
-           std::to_string(seed) + "\ninstructions: [go to the goal, go right, go up, go left]\n";
+           "\nlatency_seed: " + std::to_string(seed) + "\ninstructions: [go to the goal, go right, go up, go left]\n";
 }
 
 json latency_json(const planner::LatencyStats& s) {
@@ -42,8 +41,8 @@ json latency_json(const planner::LatencyStats& s) {
 
 json mode_json(const ModeRun& m) {
     const agent::RunReport& r = m.report;
-    json j{{"steps", r.env.steps},         {"steps_per_s", r.env.steps_per_s}, {"wall_s", r.wall_s},
-           {"holds", r.env.holds},         {"hold_ms", r.env.hold_ms},         {"interrupted", r.interrupted}};
+    json j{{"steps", r.env.steps}, {"steps_per_s", r.env.steps_per_s}, {"wall_s", r.wall_s},
+           {"holds", r.env.holds}, {"hold_ms", r.env.hold_ms},         {"interrupted", r.interrupted}};
     j["missed_steps"] = r.env.missed_steps.empty() ? 0 : r.env.missed_steps.front();
     if (!r.agents.empty()) {
         const agent::AgentMetrics& a = r.agents.front();
@@ -97,13 +96,14 @@ json run_async_bench(const AsyncBenchOptions& o, std::ostream* progress) {
 
     const agent::EnvironmentRegistry registry = agent::EnvironmentRegistry::builtin();
     std::vector<agent::Scenario> scenarios;
-    for (ModeRun& m : runs) scenarios.push_back(agent::load_scenario(dir.write(m.name + ".scenario.yaml", m.yaml), registry));
+    for (ModeRun& m : runs)
+        scenarios.push_back(agent::load_scenario(dir.write(m.name + ".scenario.yaml", m.yaml), registry));
 
     if (progress != nullptr) {
         *progress << "bench async: " << vendor << ", online, offline and controller-only at once, " << horizon
                   << " lock-steps each (" << o.instructions << " instructions of " << o.steps_per_instruction
-                  << " steps), shortest step " << fixed(static_cast<double>(o.control_period.count()) / 1e6, 3)
-                  << " ms" << std::endl;
+                  << " steps), shortest step " << fixed(static_cast<double>(o.control_period.count()) / 1e6, 3) << " ms"
+                  << std::endl;
     }
     std::vector<std::thread> threads;
     for (std::size_t i = 0; i < runs.size(); ++i) {
@@ -151,14 +151,18 @@ json run_async_bench(const AsyncBenchOptions& o, std::ostream* progress) {
         j["blocking_ms_mean"].get<double>() / (static_cast<double>(o.control_period.count()) / 1e6);
     j["target_online_over_controller_only"] = target_online_over_controller_only;
     j["target_online_over_offline"] = paper_online_over_offline;
-    j["paper"] = json{{"online_steps_per_s", 37.5}, {"offline_steps_per_s", 13.4}, {"staleness_mean", 51.2},
+    j["paper"] = json{{"online_steps_per_s", 37.5},
+                      {"offline_steps_per_s", 13.4},
+                      {"staleness_mean", 51.2},
                       {"blocking_steps_mean", 35.4}};
     j["control_period_ms"] = static_cast<double>(o.control_period.count()) / 1e6;
     j["steps_per_instruction"] = o.steps_per_instruction;
     j["instructions"] = o.instructions;
-    j["latency_model_ms"] = json{{"online", {{"mean", o.online_latency.mean.count()}, {"p95", o.online_latency.p95.count()}}},
-                                 {"offline", {{"mean", o.offline_latency.mean.count()}, {"p95", o.offline_latency.p95.count()}}}};
-    j["modes"] = json{{"online", mode_json(runs[0])}, {"offline", mode_json(runs[1])}, {"controller_only", mode_json(runs[2])}};
+    j["latency_model_ms"] =
+        json{{"online", {{"mean", o.online_latency.mean.count()}, {"p95", o.online_latency.p95.count()}}},
+             {"offline", {{"mean", o.offline_latency.mean.count()}, {"p95", o.offline_latency.p95.count()}}}};
+    j["modes"] =
+        json{{"online", mode_json(runs[0])}, {"offline", mode_json(runs[1])}, {"controller_only", mode_json(runs[2])}};
     j["notes"] = json{
         {"setup",
          "one point-world agent, the tiny learned controller with seeded random weights (its stop head is never "
@@ -181,8 +185,9 @@ json run_async_bench(const AsyncBenchOptions& o, std::ostream* progress) {
          "instructions consumed; in lock-step the environment holds the step, so this is 1 per instruction, and "
          "blocking_periods_mean = (wait time per instruction, blocking_ms_mean) / control period is the number of "
          "control steps the wait would have taken (the paper's 35.4)"},
-        {"ratios", "online_over_controller_only = online / controller-only (target >= 0.95); online_over_offline = "
-                   "online / offline (the paper's 2.8)"},
+        {"ratios",
+         "online_over_controller_only = online / controller-only (target >= 0.95); online_over_offline = "
+         "online / offline (the paper's 2.8)"},
         {"stability",
          "each run takes instructions x steps_per_instruction steps; the offline time per instruction is dominated "
          "by the latency draw (coefficient of variation about 0.36), so over 56 instructions the mean wait, and "
@@ -194,23 +199,25 @@ std::string format_async_bench(const json& r) {
     std::vector<std::vector<std::string>> rows;
     for (const char* m : {"online", "offline", "controller_only"}) {
         const json& x = r["modes"][m];
-        rows.push_back({m, fixed(x["steps_per_s"].get<double>(), 2), std::to_string(x.value("instructions", 0ull)),
-                        fixed(x["staleness_steps"]["mean"].get<double>(), 1),
-                        std::to_string(x["blocking_steps"].get<std::uint64_t>()),
-                        x.contains("planner_advance_ms") ? fixed(x["planner_advance_ms"]["mean"].get<double>(), 1) : "-",
-                        std::to_string(x["steps"].get<std::uint64_t>())});
+        rows.push_back(
+            {m, fixed(x["steps_per_s"].get<double>(), 2), std::to_string(x.value("instructions", 0ull)),
+             fixed(x["staleness_steps"]["mean"].get<double>(), 1),
+             std::to_string(x["blocking_steps"].get<std::uint64_t>()),
+             x.contains("planner_advance_ms") ? fixed(x["planner_advance_ms"]["mean"].get<double>(), 1) : "-",
+             std::to_string(x["steps"].get<std::uint64_t>())});
     }
     std::string out = "i2a bench async (" + r["vendor"].get<std::string>() + ", lock-step, shortest step " +
                       fixed(r["control_period_ms"].get<double>(), 2) + " ms, " +
                       std::to_string(r["steps_per_instruction"].get<std::uint64_t>()) + " steps per instruction)\n";
     out += text_table({"mode", "steps/s", "instructions", "staleness", "blocking steps", "advance ms", "steps"}, rows);
-    out += "online / controller-only " + fixed(r["online_over_controller_only"].get<double>(), 3) + " (target >= " +
-           fixed(r["target_online_over_controller_only"].get<double>(), 2) + ")\n";
+    out += "online / controller-only " + fixed(r["online_over_controller_only"].get<double>(), 3) +
+           " (target >= " + fixed(r["target_online_over_controller_only"].get<double>(), 2) + ")\n";
     out += "online / offline         " + fixed(r["online_over_offline"].get<double>(), 3) + " (paper " +
            fixed(r["target_online_over_offline"].get<double>(), 1) + ")\n";
-    out += "staleness mean " + fixed(r["staleness_mean"].get<double>(), 1) + " steps (paper 51.2), blocking steps mean " +
-           fixed(r["blocking_steps_mean"].get<double>(), 1) + ", blocking wait " +
-           fixed(r["blocking_ms_mean"].get<double>(), 0) + " ms = " + fixed(r["blocking_periods_mean"].get<double>(), 1) +
+    out += "staleness mean " + fixed(r["staleness_mean"].get<double>(), 1) +
+           " steps (paper 51.2), blocking steps mean " + fixed(r["blocking_steps_mean"].get<double>(), 1) +
+           ", blocking wait " + fixed(r["blocking_ms_mean"].get<double>(), 0) +
+           " ms = " + fixed(r["blocking_periods_mean"].get<double>(), 1) +
            " control periods per instruction (paper: 35.4 blocking steps)\n";
     return out;
 }

@@ -72,15 +72,17 @@ std::string point_scenario_head(const PointRun& r) {
     const std::string horizon = std::to_string(r.horizon);
     return "transport: {vendor: " + r.vendor + ", domain: " + std::to_string(r.domain_id) + "}\n" +
            "environment: {kind: point, params: {horizon: " + horizon + "}}\n" +
-           "run: {mode: lockstep, control_period: " + duration_yaml(r.period) + ", deadline: " +
-           duration_yaml(r.deadline) + ", episodes: 1, horizon: " + horizon + ", seed: 1, planning: " + r.planning +
-           "}\n" + "controller: {preset: tiny, observation: {dim: 4}, actions: {discrete: 5}, init_seed: 7}\n";
+           "run: {mode: lockstep, control_period: " + duration_yaml(r.period) +
+           ", deadline: " + duration_yaml(r.deadline) + ", episodes: 1, horizon: " + horizon +
+           ", seed: 1, planning: " + r.planning + "}\n" +
+           "controller: {preset: tiny, observation: {dim: 4}, actions: {discrete: 5}, init_seed: 7}\n";
 }
 
 std::string text_table(const std::vector<std::string>& header, const std::vector<std::vector<std::string>>& rows) {
     std::vector<std::size_t> width(header.size(), 0);
     auto measure = [&width](const std::vector<std::string>& cells) {
-        for (std::size_t i = 0; i < cells.size() && i < width.size(); ++i) width[i] = std::max(width[i], cells[i].size());
+        for (std::size_t i = 0; i < cells.size() && i < width.size(); ++i)
+            width[i] = std::max(width[i], cells[i].size());
     };
     measure(header);
     for (const auto& r : rows) measure(r);

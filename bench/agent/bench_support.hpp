@@ -14,7 +14,7 @@ namespace i2a::bench {
 
 /// A fresh folder under the system's temporary directory, removed at destruction.
 class ScratchDir {
-public:
+  public:
     explicit ScratchDir(const std::string& tag);
     ~ScratchDir();
     ScratchDir(const ScratchDir&) = delete;
@@ -23,7 +23,7 @@ public:
     /// Writes `text` to `name` in the folder; returns its path. Throws i2a::Error when it cannot.
     std::string write(const std::string& name, const std::string& text) const;
 
-private:
+  private:
     std::filesystem::path path_;
 };
 

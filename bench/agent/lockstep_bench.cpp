@@ -26,10 +26,10 @@ RttSummary raw_round_trip(const LockstepBenchOptions& o, const std::string& vend
     p.domain_id = domain;
     p.count = o.rtt_count;
     p.warmup = std::min(200, o.rtt_count);
-    ChildProcess pong({o.self_exe, "bench", "raw-pong", "--vendor", vendor, "--domain", std::to_string(domain), "--size",
-                       std::to_string(p.payload_bytes), "--ping-topic", p.ping_topic, "--pong-topic", p.pong_topic,
-                       "--quiet"},
-                      true);
+    ChildProcess pong(
+        {o.self_exe, "bench", "raw-pong", "--vendor", vendor, "--domain", std::to_string(domain), "--size",
+         std::to_string(p.payload_bytes), "--ping-topic", p.ping_topic, "--pong-topic", p.pong_topic, "--quiet"},
+        true);
     std::unique_ptr<Pinger> pinger = make_raw_pinger(vendor, p);
     const RttSummary s = summarize(run_ping(*pinger, p));
     pinger.reset();
@@ -39,7 +39,8 @@ RttSummary raw_round_trip(const LockstepBenchOptions& o, const std::string& vend
 
 // One agent `a0` with the tiny learned controller and a replay planner with no latency; its one
 // instruction never ends, so the planner has nothing to do after the first step.
-std::string scenario_text(const std::string& vendor, std::int32_t domain, std::uint64_t steps, const std::string& replay) {
+std::string scenario_text(const std::string& vendor, std::int32_t domain, std::uint64_t steps,
+                          const std::string& replay) {
     PointRun head{vendor, domain, std::chrono::nanoseconds(0), steps, "online", std::chrono::seconds(1)};
     return point_scenario_head(head) + "agents:\n  - id: a0\n    planner: {kind: replay, file: " + replay +
            "}\n    stop: {threshold: 1.0}\n";
@@ -65,7 +66,8 @@ json run_lockstep_bench(const LockstepBenchOptions& o, std::ostream* progress) {
     }
     for (const std::string& v : vendors) {
         (void)resolve_vendor(v);
-        if (!has_raw_reference(v)) throw ConfigError("", 0, "--vendor", "no raw reference for vendor '" + v + "' in this build");
+        if (!has_raw_reference(v))
+            throw ConfigError("", 0, "--vendor", "no raw reference for vendor '" + v + "' in this build");
     }
     check_domains(o.domain_id, 3 * static_cast<int>(vendors.size()));
     const agent::EnvironmentRegistry registry = agent::EnvironmentRegistry::builtin();
@@ -156,8 +158,9 @@ json run_lockstep_bench(const LockstepBenchOptions& o, std::ostream* progress) {
         {"agent",
          "one point-world agent, the tiny learned controller with seeded random weights (untrained: the figure is "
          "the runtime's, not a policy's), a replay planner with no latency whose one instruction never ends"},
-        {"processes", "1: environment node and agent in this process (two participants); 2: the environment here, "
-                      "the agent in a child `i2a agent` process"},
+        {"processes",
+         "1: environment node and agent in this process (two participants); 2: the environment here, "
+         "the agent in a child `i2a agent` process"},
         {"raw_rtt_us",
          "median round trip of bench/transport's raw vendor ping-pong (64 B, reliable, keep-last 1, a pong process), "
          "measured in the same run; raw_rtt_bound_steps_per_s = 1e6 / raw_rtt_us, since one lock-step is one "
@@ -178,11 +181,13 @@ std::string format_lockstep_bench(const json& r) {
         rows.push_back({x["vendor"].get<std::string>(), std::to_string(x["processes"].get<int>()),
                         fixed(x["steps_per_s"].get<double>(), 0), fixed(x["raw_rtt_us"].get<double>(), 1),
                         fixed(x["raw_rtt_bound_steps_per_s"].get<double>(), 0),
-                        fixed(x["fraction_of_bound"].get<double>(), 2), std::to_string(x["rounds_steps_per_s"].size())});
+                        fixed(x["fraction_of_bound"].get<double>(), 2),
+                        std::to_string(x["rounds_steps_per_s"].size())});
     }
-    std::string out = "i2a bench lockstep (" + std::to_string(r["steps"].get<std::uint64_t>()) +
-                      " lock-steps per run, medians of rounds, target >= " + fixed(r["target_steps_per_s"].get<double>(), 0) +
-                      " steps/s across two processes)\n";
+    std::string out =
+        "i2a bench lockstep (" + std::to_string(r["steps"].get<std::uint64_t>()) +
+        " lock-steps per run, medians of rounds, target >= " + fixed(r["target_steps_per_s"].get<double>(), 0) +
+        " steps/s across two processes)\n";
     out += text_table({"vendor", "processes", "steps/s", "raw rtt us", "bound steps/s", "of bound", "rounds"}, rows);
     return out;
 }

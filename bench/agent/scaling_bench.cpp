@@ -22,7 +22,7 @@ constexpr double target_chat_p99_rounds = 1.0;
 
 // Every chat delay seen in one row, in rounds.
 class DelayLog {
-public:
+  public:
     void add(std::uint64_t rounds) {
         std::lock_guard<std::mutex> lock(mutex_);
         rounds_.push_back(static_cast<double>(rounds));
@@ -32,7 +32,7 @@ public:
         return std::move(rounds_);
     }
 
-private:
+  private:
     std::mutex mutex_;
     std::vector<double> rounds_;
 };
@@ -41,7 +41,7 @@ private:
 // advance (the engine lets one out per round, the sender's step). Each message it is handed is
 // logged once with its delay: the step of the call that was handed it minus the message's round.
 class ChatProbePlanner final : public planner::Planner {
-public:
+  public:
     ChatProbePlanner(std::string to, DelayLog& log) : to_(std::move(to)), log_(log) {}
 
     std::string_view kind() const noexcept override { return "chat-probe"; }
@@ -71,7 +71,7 @@ public:
     }
     planner::PlannerState state() const override { return {}; }
 
-private:
+  private:
     // advance and emit run on two threads and each is handed every message once: log the first.
     void record(const planner::PlannerContext& c) {
         std::lock_guard<std::mutex> lock(mutex_);
@@ -121,7 +121,8 @@ agent::EnvironmentRegistry probe_registry(bool hub, DelayLog& log) {
 json run_row(const ScalingBenchOptions& o, const std::string& vendor, std::int32_t domain, int agents, bool hub,
              const ScratchDir& dir) {
     const std::uint64_t horizon = std::max<std::uint64_t>(
-        10, static_cast<std::uint64_t>(o.seconds * 1e9 / static_cast<double>(std::max<std::int64_t>(1, o.control_period.count()))));
+        10, static_cast<std::uint64_t>(o.seconds * 1e9 /
+                                       static_cast<double>(std::max<std::int64_t>(1, o.control_period.count()))));
     DelayLog log;
     const agent::EnvironmentRegistry registry = probe_registry(hub, log);
     const std::string name = std::string(hub ? "hub" : "dec") + std::to_string(agents) + ".yaml";
@@ -152,22 +153,24 @@ json run_row(const ScalingBenchOptions& o, const std::string& vendor, std::int32
     }
     std::uint64_t missed = 0;
     for (std::uint64_t x : env.missed_steps) missed += x;
-    if (delays.empty()) throw Error("bench scaling: " + std::to_string(agents) + " agents: no chat message was handed to a planner");
-    json j{{"agents", agents},
-           {"chat_mode", hub ? "hub" : "decentralised"},
-           {"steps_per_s", env.steps_per_s},
-           {"steps", env.steps},
-           {"chat_p99_rounds", quantile(delays, 0.99)},
-           {"chat_p50_rounds", quantile(delays, 0.5)},
-           {"chat_max_rounds", *std::max_element(delays.begin(), delays.end())},
-           {"chat_messages", delays.size()},
-           {"chat_sent", sent},
-           {"chat_handed_share", expected > 0 ? static_cast<double>(delays.size()) / static_cast<double>(expected) : 0.0},
-           {"chat_received", received},
-           {"chat_deferred", deferred},
-           {"chat_rejected", rejected},
-           {"missed_steps", missed},
-           {"resends", env.resends}};
+    if (delays.empty())
+        throw Error("bench scaling: " + std::to_string(agents) + " agents: no chat message was handed to a planner");
+    json j{
+        {"agents", agents},
+        {"chat_mode", hub ? "hub" : "decentralised"},
+        {"steps_per_s", env.steps_per_s},
+        {"steps", env.steps},
+        {"chat_p99_rounds", quantile(delays, 0.99)},
+        {"chat_p50_rounds", quantile(delays, 0.5)},
+        {"chat_max_rounds", *std::max_element(delays.begin(), delays.end())},
+        {"chat_messages", delays.size()},
+        {"chat_sent", sent},
+        {"chat_handed_share", expected > 0 ? static_cast<double>(delays.size()) / static_cast<double>(expected) : 0.0},
+        {"chat_received", received},
+        {"chat_deferred", deferred},
+        {"chat_rejected", rejected},
+        {"missed_steps", missed},
+        {"resends", env.resends}};
     return j;
 }
 
@@ -176,7 +179,8 @@ json run_row(const ScalingBenchOptions& o, const std::string& vendor, std::int32
 json run_scaling_bench(const ScalingBenchOptions& o, std::ostream* progress) {
     if (!(o.seconds > 0)) throw ConfigError("", 0, "--seconds", "must be positive");
     for (int a : o.agents) {
-        if (a < 2 || a > 64) throw ConfigError("", 0, "--agents", "each count must be in 2..64, got " + std::to_string(a));
+        if (a < 2 || a > 64)
+            throw ConfigError("", 0, "--agents", "each count must be in 2..64, got " + std::to_string(a));
     }
     for (const std::string& m : o.chat_modes) {
         if (m != "decentralised" && m != "hub") {
@@ -208,23 +212,23 @@ json run_scaling_bench(const ScalingBenchOptions& o, std::ostream* progress) {
     j["control_period_ms"] = static_cast<double>(o.control_period.count()) / 1e6;
     j["seconds"] = o.seconds;
     j["target_chat_p99_rounds"] = target_chat_p99_rounds;
-    j["notes"] = json{
-        {"setup",
-         "point-world agents in this process, each its own participant, tiny learned controllers (seeded random "
-         "weights) in one batched pass; lock-step with a shortest step of control_period_ms, horizon seconds / "
-         "control period; a round is a control step"},
-        {"chat",
-         "the benchmark's planner sends one message on every advance (one per round at most): decentralised, each "
-         "agent to the next of a ring; hub (chat mode centralised, replies on), the hub to @all and every spoke "
-         "to the hub"},
-        {"chat_p99_rounds",
-         "99th percentile over every message handed to a receiving planner of (the step of the planner call that "
-         "was handed it) - (the message's round, the sender's step when it spoke); the engine hands a planner the "
-         "messages of rounds below its step, so 1 is the least possible"},
-        {"chat_handed_share",
-         "messages handed to a receiving planner / deliveries the sent messages call for (a broadcast counts once "
-         "per other agent); below 1 by the messages of the last rounds, and by any message lost or expired"},
-        {"steps_per_s", "environment steps/s, (N - 1) / (t_last - t_first)"}};
+    j["notes"] =
+        json{{"setup",
+              "point-world agents in this process, each its own participant, tiny learned controllers (seeded random "
+              "weights) in one batched pass; lock-step with a shortest step of control_period_ms, horizon seconds / "
+              "control period; a round is a control step"},
+             {"chat",
+              "the benchmark's planner sends one message on every advance (one per round at most): decentralised, each "
+              "agent to the next of a ring; hub (chat mode centralised, replies on), the hub to @all and every spoke "
+              "to the hub"},
+             {"chat_p99_rounds",
+              "99th percentile over every message handed to a receiving planner of (the step of the planner call that "
+              "was handed it) - (the message's round, the sender's step when it spoke); the engine hands a planner the "
+              "messages of rounds below its step, so 1 is the least possible"},
+             {"chat_handed_share",
+              "messages handed to a receiving planner / deliveries the sent messages call for (a broadcast counts once "
+              "per other agent); below 1 by the messages of the last rounds, and by any message lost or expired"},
+             {"steps_per_s", "environment steps/s, (N - 1) / (t_last - t_first)"}};
     return j;
 }
 
@@ -239,9 +243,11 @@ std::string format_scaling_bench(const json& r) {
                         std::to_string(x["missed_steps"].get<std::uint64_t>())});
     }
     std::string out = "i2a bench scaling (" + r["vendor"].get<std::string>() + ", lock-step, shortest step " +
-                      fixed(r["control_period_ms"].get<double>(), 1) + " ms, target chat p99 <= " +
-                      fixed(r["target_chat_p99_rounds"].get<double>(), 0) + " round at 32 agents)\n";
-    out += text_table({"agents", "chat", "steps/s", "chat p50", "chat p99", "chat max", "messages", "handed", "missed"}, rows);
+                      fixed(r["control_period_ms"].get<double>(), 1) +
+                      " ms, target chat p99 <= " + fixed(r["target_chat_p99_rounds"].get<double>(), 0) +
+                      " round at 32 agents)\n";
+    out += text_table({"agents", "chat", "steps/s", "chat p50", "chat p99", "chat max", "messages", "handed", "missed"},
+                      rows);
     return out;
 }
 

@@ -2,9 +2,9 @@
 // durations: each prints JSON with its keys, and its figures are positive. The figures are not
 // compared with their targets (the machine running the tests is not the one they are for).
 #include <gtest/gtest.h>
-#include <nlohmann/json.hpp>
 
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -27,7 +27,8 @@ std::vector<std::string> vendors() {
 json bench_json(const std::string& args) {
     i2a::test_support::TempDir dir("bench_agent");
     const std::string err = (dir.path() / "stderr.txt").string();
-    const i2a::bench::CapturedRun r = i2a::bench::run_captured("(" + std::string(I2A_CLI) + " bench " + args + " --json 2>" + err + ")");
+    const i2a::bench::CapturedRun r =
+        i2a::bench::run_captured("(" + std::string(I2A_CLI) + " bench " + args + " --json 2>" + err + ")");
     std::ifstream in(err);
     std::stringstream progress;
     progress << in.rdbuf();
@@ -86,14 +87,15 @@ TEST(BenchAgent, LockstepHasARowPerVendorAndProcessCount) {
 
 TEST(BenchAgent, ScalingMeasuresChatDelayInBothModes) {
     for (const std::string& vendor : vendors()) {
-        const json j = bench_json("scaling --vendor " + vendor + " --agents 2 3 --seconds 0.4 --domain 229 --timeout 60");
+        const json j =
+            bench_json("scaling --vendor " + vendor + " --agents 2 3 --seconds 0.4 --domain 229 --timeout 60");
         ASSERT_TRUE(j.contains("rows")) << vendor << ": " << j.dump();
         ASSERT_EQ(j["rows"].size(), 4u) << vendor;
         expect_positive(j, "target_chat_p99_rounds", vendor);
         for (const json& row : j["rows"]) {
             ASSERT_TRUE(row.contains("agents") && row.contains("chat_mode")) << row.dump();
-            const std::string where = vendor + " " + row["chat_mode"].get<std::string>() + " x" +
-                                      std::to_string(row["agents"].get<int>());
+            const std::string where =
+                vendor + " " + row["chat_mode"].get<std::string>() + " x" + std::to_string(row["agents"].get<int>());
             expect_positive(row, "steps_per_s", where);
             expect_positive(row, "chat_p99_rounds", where);
             expect_positive(row, "chat_messages", where);
