@@ -35,7 +35,7 @@ add_executable(i2a
   cli/transport_commands.cpp)
 target_include_directories(i2a PRIVATE cli)
 target_include_directories(i2a SYSTEM PRIVATE ${I2A_OPENCV_INCLUDE_DIR})
-target_link_libraries(i2a PRIVATE i2a::agent i2a::middleware i2a::planner_gateway i2a::kitchen i2a_bench_transport
+target_link_libraries(i2a PRIVATE i2a::agent i2a::middleware i2a::planner_gateway i2a::kitchen i2a::coop_switches i2a_bench_transport
   i2a_bench_controller CLI11::CLI11 nlohmann_json::nlohmann_json ${I2A_OPENCV_LIBRARIES})
 i2a_target_warnings(i2a)
 install(TARGETS i2a)

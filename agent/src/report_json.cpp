@@ -81,6 +81,9 @@ std::string report_json(const RunReport& r) {
         env["holds"] = r.env.holds;
         env["hold_ms"] = r.env.hold_ms;
         env["resends"] = r.env.resends;
+        // Per agent, in the scenario's order (an environment-only process runs no agents of its own).
+        env["missed_steps"] = r.env.missed_steps;
+        env["lost"] = r.env.lost;
         env["refused_actions"] = {{"unknown_agent", r.env.refused_unknown_agent},
                                   {"stale_step", r.env.refused_stale_step},
                                   {"other_episode", r.env.refused_other_episode}};
