@@ -5,9 +5,12 @@
 #include <iostream>
 #include <mutex>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <thread>
 
 #include "commands.hpp"
+#include "environments.hpp"
+#include "i2a/agent/scenario.hpp"
 #include "i2a/core/error.hpp"
 #include "i2a/middleware/participant.hpp"
 #include "i2a/planner_gateway/factory.hpp"
@@ -55,6 +58,49 @@ private:
     std::string pending_;
 };
 
+// The planners of the flags' agents. An `environment` planner is the environment's own, so for one
+// the whole scenario is loaded (and checked) against the known environments; the other kinds need
+// only the agents' planner sections.
+std::vector<std::unique_ptr<planner::Planner>> make_planners(const PlannerFlags& f,
+                                                             const std::vector<planner::GatewayConfig>& configs,
+                                                             std::ostream& human_out) {
+    std::vector<std::unique_ptr<planner::Planner>> out;
+    std::optional<agent::EnvironmentRegistry> registry;
+    std::optional<agent::Scenario> scenario;
+    for (const planner::GatewayConfig& gc : configs) {
+        if (gc.planner.kind != planner::PlannerKind::Environment) {
+            out.push_back(planner::make_planner(gc.planner, human_out));
+            continue;
+        }
+        if (!scenario) {
+            registry.emplace(environments());
+            scenario.emplace(agent::load_scenario(f.scenario, *registry));
+        }
+        out.push_back(agent::make_agent_planner(*scenario, *registry, gc.planner.agent_id));
+    }
+    return out;
+}
+
+// The environment node of a split run announces the end of the run with its own status (agent id
+// "@environment", state Stopped; environment_node.hpp); a gateway serving that run ends with it.
+class EnvironmentEnd {
+public:
+    EnvironmentEnd(mw::Participant& participant, const mw::QosSet& qos)
+        : reader_(participant.create_reader<msg::AgentStatus>(qos.for_topic(mw::MessageKind::Status),
+                                                              mw::message_traits<msg::AgentStatus>::topic,
+                                                              mw::ReaderOptions{{"@environment"}})) {}
+
+    bool seen() {
+        while (reader_.take_one(sample_)) seen_ = seen_ || sample_.state == msg::AgentState::Stopped;
+        return seen_;
+    }
+
+private:
+    mw::Reader<msg::AgentStatus> reader_;
+    msg::AgentStatus sample_;
+    bool seen_ = false;
+};
+
 int run_planner(const PlannerFlags& f) {
     std::mutex log_mutex;
     auto say = [&log_mutex](const std::string& line) {
@@ -75,14 +121,16 @@ int run_planner(const PlannerFlags& f) {
         }
         mc.transport.participant_name = "i2a-planner-" + names;
         mw::Participant participant(mc.transport);
+        std::vector<std::unique_ptr<planner::Planner>> impls = make_planners(f, configs, human_out);
         std::vector<planner::GatewayAgent> agents;
-        for (planner::GatewayConfig& gc : configs) {
+        for (std::size_t i = 0; i < configs.size(); ++i) {
+            planner::GatewayConfig& gc = configs[i];
             say(std::string(to_string(gc.planner.kind)) + " planner for agent '" + gc.planner.agent_id + "' on " +
                 participant.vendor() + " domain " + std::to_string(participant.domain_id()) + ", instruction mode " +
                 to_string(gc.planner.mode.kind) + ", chat " + to_string(gc.chat.mode));
-            auto impl = planner::make_planner(gc.planner, human_out);
-            agents.push_back(planner::GatewayAgent{std::move(gc), std::move(impl), 0});
+            agents.push_back(planner::GatewayAgent{std::move(gc), std::move(impls[i]), 0});
         }
+        EnvironmentEnd environment_end(participant, mc.qos);
         planner::GatewayOptions options;
         options.log = say;
         planner::Gateway gateway(participant, mc.qos, std::move(agents), options);
@@ -91,6 +139,10 @@ int run_planner(const PlannerFlags& f) {
             "earlier gateway run)");
         auto next_status = std::chrono::steady_clock::now() + std::chrono::seconds(30);
         while (!stop_requested().load()) {
+            if (environment_end.seen()) {
+                say("the environment ended the run");
+                break;
+            }
             std::this_thread::sleep_for(std::chrono::milliseconds(50));
             if (std::chrono::steady_clock::now() >= next_status) {
                 for (const std::string& id : gateway.agents()) say(id + ": " + planner::metrics_summary(gateway.metrics(id)));

@@ -23,6 +23,7 @@
 #include "i2a/core/error.hpp"
 #include "i2a/msg/instruction_order.hpp"
 #include "i2a/planner_gateway/gateway.hpp"
+#include "i2a_test/cli_process.hpp"
 #include "test_support.hpp"
 
 namespace i2a::planner {
@@ -344,17 +345,14 @@ TEST(GatewayDds, ARestartedGatewaysInstructionsReplaceTheOldOnes) {
 
 // `i2a planner` as its own process, as a user runs it.
 struct PlannerProcess {
-    PlannerProcess(const std::string& scenario, const std::string& agent, const std::string& log_path)
-        : child({"/bin/sh", "-c",
-                 std::string("exec ") + I2A_CLI + " planner " + scenario + " --agent " + agent + " --vendor " + vendor() +
-                     " --domain " + std::to_string(test_domain()) + " 2> " + log_path}) {}
-    bench::ChildProcess child;
+    PlannerProcess(const std::string& scenario, const std::string& agent, const std::filesystem::path& folder,
+                   const std::string& stem)
+        : process(I2A_CLI,
+                  "planner " + scenario + " --agent " + agent + " --vendor " + vendor() + " --domain " +
+                      std::to_string(test_domain()),
+                  folder, stem) {}
+    test_support::CliProcess process;
 };
-
-std::string read_file(const std::string& path) {
-    std::ifstream in(path);
-    return std::string(std::istreambuf_iterator<char>(in), {});
-}
 
 TEST(GatewayDds, PlannerCommandRunsAScenarioUntilStoppedAndARestartTakesOver) {
     if (!mw::has_vendor(vendor())) GTEST_SKIP() << "no DDS backend compiled in";
@@ -378,22 +376,22 @@ TEST(GatewayDds, PlannerCommandRunsAScenarioUntilStoppedAndARestartTakesOver) {
     };
     msg::InstructionRef in_force;
     {
-        PlannerProcess killed(scenario, me, (dir.path() / "killed.log").string());
+        PlannerProcess killed(scenario, me, dir.path(), "killed");
         auto ins = instruct(0);
         ASSERT_TRUE(ins);
         EXPECT_EQ(ins->text, "Walk to the onions");
         in_force = msg::ref(*ins);
-        ::kill(killed.child.pid(), SIGKILL);  // no clean shutdown: the transient-local sample dies with it
-        EXPECT_EQ(killed.child.wait(20s), 128 + SIGKILL);
+        ::kill(killed.process.pid(), SIGKILL);  // no clean shutdown: the transient-local sample dies with it
+        EXPECT_EQ(killed.process.wait(20s), 128 + SIGKILL);
     }
-    PlannerProcess planner(scenario, me, (dir.path() / "planner.log").string());
+    PlannerProcess planner(scenario, me, dir.path(), "planner");
     auto ins = instruct(7);
     ASSERT_TRUE(ins);
     EXPECT_EQ(ins->text, "Walk to the onions");  // the new run starts its replay from the top
     EXPECT_EQ(ins->instruction_id, 1u);
     EXPECT_TRUE(msg::supersedes(msg::ref(*ins), in_force)) << "the restarted gateway's first instruction replaces";
-    EXPECT_EQ(planner.child.terminate(20s), 0);
-    const std::string text = read_file((dir.path() / "planner.log").string());
+    EXPECT_EQ(planner.process.terminate(20s), 0);
+    const std::string text = planner.process.log();
     EXPECT_NE(text.find("replay planner for agent '" + me + "' on " + vendor()), std::string::npos) << text;
     EXPECT_NE(text.find("instruction #1 at step 7 (first): Walk to the onions"), std::string::npos) << text;
     EXPECT_NE(text.find("\"instructions_issued\":1"), std::string::npos) << text;
