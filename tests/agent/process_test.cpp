@@ -1,8 +1,9 @@
 // Integration: the `i2a` command line as separate processes on one scenario file and a domain of
 // the test's own (run once per vendor, I2A_TEST_VENDOR): `i2a run` solves the four-agent
 // coop_switches puzzle and prints every metric as JSON; an agent process killed mid-episode is
-// lost to the environment (its heartbeats stop) while the other agent finishes the episode; and a
-// run split into five processes (the environment, two agents on different vendors, two planner
+// lost to the environment (its heartbeats stop) while the other agent finishes the episode; an
+// agent process started again mid-episode takes the instruction in force from its remote gateway;
+// and a run split into five processes (the environment, two agents on different vendors, two planner
 // gateways) solves the puzzle and ends every process by itself.
 #include <csignal>
 #include <nlohmann/json.hpp>
@@ -146,6 +147,63 @@ TEST(SplitRun, AKilledAgentProcessIsLostAndTheOtherAgentFinishesTheEpisode) {
     ASSERT_EQ(r0.at("agents").size(), 1u) << r0.dump(2);
     EXPECT_EQ(r0.at("agents").at(0).at("steps").get<std::uint64_t>(), horizon) << "a0 acted on every step";
     EXPECT_GE(r0.at("agents").at(0).at("instructions").get<std::uint64_t>(), 1u);
+}
+
+TEST(SplitRun, AnAgentProcessThatJoinsLateGetsTheInstructionInForceFromTheRemoteGateway) {
+    I2A_REQUIRE_VENDOR();
+    TempDir dir("split_late");
+    const std::uint64_t horizon = 800;  // at least 8 s at the 10 ms shortest step
+    // One instruction only: whatever a0 acts on after it joins again comes from the gateway's history.
+    dir.write("once.yaml", "instructions: [go to the goal]\n");
+    dir.write("goal.yaml", "loop: true\ninstructions: [go to the goal]\n");
+    const std::string scenario = dir.write(
+        "scenario.yaml", transport_yaml() +
+                             "environment: {kind: point}\n"
+                             "run: {mode: lockstep, control_period: 10ms, deadline: 500ms, horizon: " +
+                             std::to_string(horizon) +
+                             "}\n"
+                             "agents:\n"
+                             "  - {id: a0, controller: {kind: scripted}, planner: {kind: replay, file: once.yaml},"
+                             " gateway: remote}\n"
+                             "  - {id: a1, controller: {kind: scripted}, planner: {kind: replay, file: goal.yaml}}\n");
+    CliProcess env(cli, "env " + scenario + " --json", dir.path(), "env");
+    CliProcess planner(cli, "planner " + scenario + " --agent a0", dir.path(), "planner");
+    CliProcess a1(cli, "agent " + scenario + " --agent a1", dir.path(), "a1");
+    std::string in_force;
+    {
+        CliProcess first(cli, "agent " + scenario + " --agent a0 --verbose --json", dir.path(), "a0_first");
+        static const std::regex taken(R"(a0: step [0-9]+: instruction #1 \(epoch ([0-9]+)\) in force)");
+        std::smatch m;
+        ASSERT_TRUE(eventually(
+            [&] {
+                const std::string log = first.log();
+                if (!std::regex_search(log, m, taken)) return false;
+                in_force = m[1].str();
+                return true;
+            },
+            60s))
+            << first.describe("a0 (first)") << planner.describe("planner");
+        ASSERT_EQ(::kill(first.pid(), SIGKILL), 0);
+        EXPECT_EQ(exit_code(first, "a0 (first)"), 128 + SIGKILL);
+    }
+    ASSERT_LT(progress_steps(env.log()), horizon / 2) << "the episode must outlast the restart\n"
+                                                      << env.describe("env");
+    CliProcess late(cli, "agent " + scenario + " --agent a0 --verbose --json", dir.path(), "a0_late");
+    ASSERT_EQ(exit_code(env, "env"), 0) << env.describe("env") << late.describe("a0 (late)");
+    EXPECT_EQ(exit_code(late, "a0 (late)"), 0) << late.describe("a0 (late)");
+    EXPECT_EQ(exit_code(a1, "a1"), 0) << a1.describe("a1");
+    EXPECT_EQ(exit_code(planner, "planner", 30s), 0) << planner.describe("planner");
+
+    // The late process took the same instruction (same epoch, same id) that the gateway issued once.
+    EXPECT_NE(late.log().find("instruction #1 (epoch " + in_force + ") in force"), std::string::npos)
+        << late.describe("a0 (late)");
+    const std::string plan_log = planner.log();
+    EXPECT_NE(plan_log.find("epoch " + in_force), std::string::npos) << plan_log;
+    EXPECT_NE(plan_log.find("\"instructions_issued\":1,"), std::string::npos) << plan_log;
+    const Json r = report(late, "a0 (late)");
+    ASSERT_EQ(r.at("agents").size(), 1u) << r.dump(2);
+    EXPECT_EQ(r.at("agents").at(0).at("instructions").get<std::uint64_t>(), 1u) << r.dump(2);
+    EXPECT_GT(r.at("agents").at(0).at("steps").get<std::uint64_t>(), 0u) << r.dump(2);
 }
 
 TEST(SplitRun, FiveProcessesOnTwoVendorsSolveThePuzzleAndAllEndWithTheEnvironment) {
