@@ -27,3 +27,17 @@ foreach(vendor ${agent_backends})
     PROPERTIES LABELS integration ENVIRONMENT "I2A_TEST_VENDOR=${vendor}" TIMEOUT 240
     DISCOVERY_TIMEOUT 60)
 endforeach()
+
+# The environment and the agents in two network namespaces joined by a veth pair, once per vendor.
+add_executable(agent_netns_tests netns_test.cpp)
+target_link_libraries(agent_netns_tests PRIVATE GTest::gtest GTest::gtest_main i2a_test_common i2a::agent
+  i2a_bench_transport nlohmann_json::nlohmann_json)
+target_compile_definitions(agent_netns_tests PRIVATE I2A_CLI="$<TARGET_FILE:i2a>")
+add_dependencies(agent_netns_tests i2a)
+i2a_target_warnings(agent_netns_tests)
+foreach(vendor ${agent_backends})
+  gtest_discover_tests(agent_netns_tests
+    TEST_PREFIX "${vendor}."
+    PROPERTIES LABELS integration ENVIRONMENT "I2A_TEST_VENDOR=${vendor}" TIMEOUT 240
+    DISCOVERY_TIMEOUT 60)
+endforeach()
