@@ -99,6 +99,38 @@ TEST(CoopSwitchesRun, FourAgentsSolveThePuzzleAndTheJsonHasEveryMetric) {
     EXPECT_EQ(j.at("ok"), true);
 }
 
+TEST(CoopSwitchesRun, BadParamsAreErrorsNamingTheFileLineAndKey) {
+    I2A_REQUIRE_VENDOR();
+    TempDir dir("coop_bad");
+    const std::string two =
+        "agents:\n  - {id: a0, controller: {kind: scripted}, planner: {kind: environment}}\n"
+        "  - {id: a1, controller: {kind: scripted}, planner: {kind: environment}}\n";
+    const struct {
+        const char* yaml;
+        std::string agents;
+        const char* error;
+    } cases[] = {
+        {"environment: {kind: coop_switches, params: {patiense: 3}}\n", two,
+         "bad.yaml:2: 'environment.params.patiense': unknown key (expected one of: horizon, wait_steps, hold_steps, "
+         "patience, sidestep_after, planner_wait_steps, max_message_chars)"},
+        {"environment: {kind: coop_switches}\n",
+         "agents:\n  - {id: a0, controller: {kind: scripted}, planner: {kind: environment}}\n",
+         "bad.yaml:2: 'environment.params': coop_switches takes 2 to 32 agents; the scenario names 1"},
+        {"environment:\n  kind: coop_switches\n  params:\n    patience: -1\n", two,
+         "bad.yaml:5: 'environment.params.patience': value -1 is out of range [0, 1000000]"},
+        {"environment: {kind: coop_switches}\n",
+         "agents:\n  - {id: a0, controller: {kind: scripted}, planner: {kind: environment, params: {role: cook}}}\n"
+         "  - {id: a1, controller: {kind: scripted}, planner: {kind: environment}}\n",
+         "'agents.a0.planner.params.role': the coop_switches planner takes no params of its own"},
+    };
+    for (const auto& c : cases) {
+        const std::string file = dir.write("bad.yaml", transport_yaml() + c.yaml + c.agents);
+        const bench::CapturedRun r = bench::run_captured(cli + " run " + file + " --quiet");
+        EXPECT_EQ(r.code, 2) << r.out;
+        EXPECT_NE(r.out.find(c.error), std::string::npos) << r.out;
+    }
+}
+
 // Two point-world agents with scripted controllers and a replay planner in their own processes.
 std::string point_scenario(const TempDir& dir, std::uint64_t horizon) {
     dir.write("goal.yaml", "loop: true\ninstructions: [go to the goal]\n");
