@@ -55,7 +55,9 @@ class FleetSimUnderTheRuntime : public ::testing::TestWithParam<std::string> {};
 TEST_P(FleetSimUnderTheRuntime, AgentsOfTheRuntimeDockEveryRobot) {
     const std::string vendor = GetParam();
     const std::vector<std::string> robots = {"r0", "r1", "r2"};
-    const std::int32_t domain = vendor == "fastdds" ? 231 : 230;
+    // Domain 232 is this test's alone; the partition (named after the test and its vendor) keeps the two
+    // vendors' runs apart when they overlap.
+    const std::int32_t domain = 232;
     const std::string partition = fleet_test::unique_name("p");
     constexpr std::uint64_t horizon = 60, seed = 5;
     // The agents first; the simulator starts once it has matched all three agents' observation
