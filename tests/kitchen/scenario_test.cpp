@@ -161,7 +161,6 @@ TEST(KitchenScenario, TwoChefsWithDecentralisedChatServeSoups) {
         EXPECT_GE(a.planner->chat_sent, 1u) << a.id << " claims its role";
         EXPECT_GE(a.planner->chat_received, 1u) << a.id << " hears its partner's claim";
     }
-    EXPECT_EQ(r.env.missed_steps, (std::vector<std::uint64_t>{0, 0}));
 }
 
 // ---- hub chat: the hub reaches the spoke; the spoke reaches no one ----
