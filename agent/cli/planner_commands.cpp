@@ -10,6 +10,7 @@
 
 #include "commands.hpp"
 #include "environments.hpp"
+#include "i2a/agent/environment_node.hpp"
 #include "i2a/agent/scenario.hpp"
 #include "i2a/core/error.hpp"
 #include "i2a/middleware/participant.hpp"
@@ -81,21 +82,23 @@ std::vector<std::unique_ptr<planner::Planner>> make_planners(const PlannerFlags&
     return out;
 }
 
-// The environment node of a split run announces the end of the run with its own status (agent id
-// "@environment", state Stopped; environment_node.hpp); a gateway serving that run ends with it.
+// The environment node of a split run announces the end of the run with its own status
+// (environment_node.hpp); a gateway serving one of that run's agents ends with it.
 class EnvironmentEnd {
 public:
-    EnvironmentEnd(mw::Participant& participant, const mw::QosSet& qos)
-        : reader_(participant.create_reader<msg::AgentStatus>(qos.for_topic(mw::MessageKind::Status),
+    EnvironmentEnd(mw::Participant& participant, const mw::QosSet& qos, std::vector<std::string> agents)
+        : agents_(std::move(agents)),
+          reader_(participant.create_reader<msg::AgentStatus>(qos.for_topic(mw::MessageKind::Status),
                                                               mw::message_traits<msg::AgentStatus>::topic,
-                                                              mw::ReaderOptions{{"@environment"}})) {}
+                                                              mw::ReaderOptions{{agent::environment_status_id}})) {}
 
     bool seen() {
-        while (reader_.take_one(sample_)) seen_ = seen_ || sample_.state == msg::AgentState::Stopped;
+        while (reader_.take_one(sample_)) seen_ = seen_ || agent::ends_run_of(sample_, agents_);
         return seen_;
     }
 
 private:
+    std::vector<std::string> agents_;
     mw::Reader<msg::AgentStatus> reader_;
     msg::AgentStatus sample_;
     bool seen_ = false;
@@ -130,7 +133,7 @@ int run_planner(const PlannerFlags& f) {
                 to_string(gc.planner.mode.kind) + ", chat " + to_string(gc.chat.mode));
             agents.push_back(planner::GatewayAgent{std::move(gc), std::move(impls[i]), 0});
         }
-        EnvironmentEnd environment_end(participant, mc.qos);
+        EnvironmentEnd environment_end(participant, mc.qos, f.agents);
         planner::GatewayOptions options;
         options.log = say;
         planner::Gateway gateway(participant, mc.qos, std::move(agents), options);

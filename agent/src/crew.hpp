@@ -23,7 +23,6 @@
 namespace i2a::agent {
 
 /// The agent id an environment node uses on i2a/status (its own heartbeat, and the end of a run).
-inline constexpr const char* environment_status_id = "@environment";
 
 /// What the DDS thread hands the controller thread: fixed size and trivially copyable (mailbox.hpp).
 struct InstructionSlot {

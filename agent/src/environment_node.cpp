@@ -337,6 +337,7 @@ struct EnvironmentNode::Impl {
         s.agent_id = environment_status_id;
         s.state = msg::AgentState::Stopped;
         s.step = step;
+        for (const Seat& seat : seats) s.counters.push_back({"agent:" + seat.id, 1});
         // Best-effort by default: say it a few times.
         for (int k = 0; k < 5; ++k) {
             s.stamp_ns = wall_ns();
@@ -446,5 +447,14 @@ EnvironmentMetrics EnvironmentNode::metrics() const {
 }
 
 Environment& EnvironmentNode::environment() noexcept { return *impl_->env; }
+
+bool ends_run_of(const msg::AgentStatus& status, const std::vector<std::string>& agents) {
+    if (status.agent_id != environment_status_id || status.state != msg::AgentState::Stopped) return false;
+    for (const msg::Counter& c : status.counters) {
+        if (c.value == 0 || c.name.rfind("agent:", 0) != 0) continue;
+        if (std::find(agents.begin(), agents.end(), c.name.substr(6)) != agents.end()) return true;
+    }
+    return false;
+}
 
 }  // namespace i2a::agent

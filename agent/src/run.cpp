@@ -67,8 +67,9 @@ bool supervise(const RunOptions& o, const std::function<bool()>& done, const std
 // The environment's end of the run, seen by a process that runs only agents or planners.
 class EndWatch {
 public:
-    EndWatch(const mw::TransportConfig& transport, const mw::QosSet& qos)
-        : participant_([&] {
+    EndWatch(const mw::TransportConfig& transport, const mw::QosSet& qos, std::vector<std::string> agents)
+        : agents_(std::move(agents)),
+          participant_([&] {
               mw::TransportConfig t = transport;
               t.participant_name = "i2a-end-watch";
               return t;
@@ -77,12 +78,13 @@ public:
 
     bool ended() {
         while (reader_.take_one(sample_)) {
-            if (sample_.agent_id == environment_status_id && sample_.state == msg::AgentState::Stopped) ended_ = true;
+            if (ends_run_of(sample_, agents_)) ended_ = true;
         }
         return ended_;
     }
 
 private:
+    std::vector<std::string> agents_;
     mw::Participant participant_;
     mw::Reader<msg::AgentStatus> reader_;
     msg::AgentStatus sample_;
@@ -156,7 +158,7 @@ RunReport run_agents(const Scenario& original, const EnvironmentRegistry& regist
     report.scenario = s.file;
     report.environment = s.environment_kind;
     AgentGroup agents(configs_for(s, registry, ids, o));
-    EndWatch end(s.middleware.transport, s.middleware.qos);
+    EndWatch end(s.middleware.transport, s.middleware.qos, ids);
     const auto t0 = Clock::now();
     agents.start();
     report.interrupted = supervise(o, [&] { return end.ended(); }, [&] {

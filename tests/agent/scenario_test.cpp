@@ -3,6 +3,7 @@
 
 #include <thread>
 
+#include "i2a/agent/environment_node.hpp"
 #include "i2a/agent/mailbox.hpp"
 #include "i2a/agent/scenario.hpp"
 #include "i2a/core/error.hpp"
@@ -134,6 +135,34 @@ TEST(Scenario, AGoodFileIsReadWholeAndDerivedSettingsFollowTheControlPeriod) {
     EXPECT_EQ(local.gateway->planner.planning, PlanningMode::Offline);
     const AgentConfig remote = agent_config(s, registry, "p1");
     EXPECT_FALSE(remote.gateway.has_value()) << "its planner runs in another process";
+}
+
+}  // namespace
+}  // namespace i2a::agent::testing
+
+namespace i2a::agent::testing {
+namespace {
+
+// The end of a run concerns the processes of that run only: another run's environment on the same
+// domain ends none of them.
+TEST(EnvironmentEnd, OnlyTheEnvironmentOfOnesOwnRunEndsIt) {
+    msg::AgentStatus end;
+    end.agent_id = environment_status_id;
+    end.state = msg::AgentState::Stopped;
+    end.counters = {{"agent:chef_0", 1}, {"agent:chef_1", 1}};
+    EXPECT_TRUE(ends_run_of(end, {"chef_1"}));
+    EXPECT_TRUE(ends_run_of(end, {"rover_0", "chef_0"}));
+    EXPECT_FALSE(ends_run_of(end, {"rover_0"})) << "another run's environment";
+    EXPECT_FALSE(ends_run_of(end, {"chef"})) << "a prefix is not an agent";
+    msg::AgentStatus running = end;
+    running.state = msg::AgentState::Running;
+    EXPECT_FALSE(ends_run_of(running, {"chef_0"}));
+    msg::AgentStatus agent = end;
+    agent.agent_id = "chef_0";
+    EXPECT_FALSE(ends_run_of(agent, {"chef_0"})) << "an agent's own Stopped is not the end of the run";
+    msg::AgentStatus nameless = end;
+    nameless.counters.clear();
+    EXPECT_FALSE(ends_run_of(nameless, {"chef_0"}));
 }
 
 }  // namespace

@@ -24,8 +24,17 @@
 #include "i2a/agent/agent.hpp"
 #include "i2a/agent/environment.hpp"
 #include "i2a/middleware/config.hpp"
+#include "i2a/msg/messages.hpp"
 
 namespace i2a::agent {
+
+/// The agent id of the environment node's own status. At the end of a run the node writes it with
+/// state Stopped and one counter "agent:<id>" (value 1) per agent of its run.
+inline constexpr const char* environment_status_id = "@environment";
+
+/// Whether `status` is an environment's end of a run that `agents` belong to: processes of one
+/// split run end with it, while another run's environment on the same domain ends none of them.
+bool ends_run_of(const msg::AgentStatus& status, const std::vector<std::string>& agents);
 
 struct EnvironmentNodeOptions {
     mw::TransportConfig transport;
