@@ -301,10 +301,11 @@ struct EnvironmentNode::Impl {
         }
         auto next_tick = Clock::now();
         for (;;) {
+            // A lock-step step lasts at least the period, publishing and applying included.
+            const auto step_start = Clock::now();
             const bool over = episode_over();
             for (std::size_t i = 0; i < seats.size(); ++i) publish(i, over);
             if (over || stopping.load()) break;
-            const auto step_start = Clock::now();
             if (options.mode == StepMode::LockStep) {
                 bool stop_now = false;
                 collect_lockstep(stop_now);
