@@ -152,10 +152,9 @@ bool PlannerEngine::Impl::wait_for_advance(std::unique_lock<std::mutex>& lock) {
     return true;
 }
 
-// Algorithm 2's planner step, first half: reason on the context the emit will answer.
-void PlannerEngine::Impl::offline_advance(const PlannerContext& c) {
-    const PlannerMetrics before = planner_metrics();
-    if (budget_spent(before)) return;
+// The planner's advance, guarded: an exception is counted and logged, failures are logged, and a
+// chat message it returns goes out (one per round). `ms` gets the call's time.
+AdvanceResult PlannerEngine::Impl::call_advance(const PlannerContext& c, const PlannerMetrics& before, double& ms) {
     const auto t0 = Clock::now();
     AdvanceResult r;
     try {
@@ -165,9 +164,18 @@ void PlannerEngine::Impl::offline_advance(const PlannerContext& c) {
     } catch (...) {
         count_exception("advance", "unknown exception");
     }
-    const double ms = ms_since(t0);
+    ms = ms_since(t0);
     log_failures(before.total_failures());
     if (r.message) send_chat(c.step, *r.message);
+    return r;
+}
+
+// Algorithm 2's planner step, first half: reason on the context the emit will answer.
+void PlannerEngine::Impl::offline_advance(const PlannerContext& c) {
+    const PlannerMetrics before = planner_metrics();
+    if (budget_spent(before)) return;
+    double ms = 0.0;
+    const AdvanceResult r = call_advance(c, before, ms);
     std::lock_guard<std::mutex> lock(mutex);
     advance_ms.add(ms);
     call_ms.add(ms);
@@ -200,18 +208,8 @@ void PlannerEngine::Impl::advance_once() {
         }
         return;
     }
-    const auto t0 = Clock::now();
-    AdvanceResult r;
-    try {
-        r = planner->advance(c);
-    } catch (const std::exception& e) {
-        count_exception("advance", e.what());
-    } catch (...) {
-        count_exception("advance", "unknown exception");
-    }
-    const double ms = ms_since(t0);
-    log_failures(before.total_failures());
-    if (r.message) send_chat(c.step, *r.message);
+    double ms = 0.0;
+    const AdvanceResult r = call_advance(c, before, ms);
     std::lock_guard<std::mutex> lock(mutex);
     advance_ms.add(ms);
     call_ms.add(ms);

@@ -113,6 +113,7 @@ struct PlannerEngine::Impl {
     bool wait_for_advance(std::unique_lock<std::mutex>& lock);
     void advance_once();
     void offline_advance(const PlannerContext& c);
+    AdvanceResult call_advance(const PlannerContext& c, const PlannerMetrics& before, double& ms);
     /// Runs `once` until stopping; nothing it throws leaves the thread.
     void run_loop(const char* name, void (Impl::*once)());
     bool waiting_for_stop_observation() const;

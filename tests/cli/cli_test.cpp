@@ -19,6 +19,15 @@ using Result = i2a::bench::CapturedRun;
 
 Result i2a(const std::string& args) { return i2a::bench::run_captured(std::string(I2A_CLI) + " " + args); }
 
+// A missing vendor skips off CI and fails on it (CI builds both).
+#define I2A_CLI_NEEDS(condition, why)                                  \
+    do {                                                               \
+        if (!(condition)) {                                            \
+            if (std::getenv("CI") != nullptr) FAIL() << "CI: " << why; \
+            GTEST_SKIP() << why;                                       \
+        }                                                              \
+    } while (false)
+
 int domain_for(const std::string& what) { return 30 + static_cast<int>(std::hash<std::string>{}(what) % 150); }
 
 class Cli : public ::testing::Test {
@@ -55,7 +64,7 @@ TEST_F(Cli, VersionAndHelpOnEverySubcommand) {
 }
 
 TEST_F(Cli, PingAgainstPongOfTheOtherVendorPrintsJson) {
-    if (!has_both()) GTEST_SKIP() << "needs both vendors";
+    I2A_CLI_NEEDS(has_both(), "needs both vendors");
     const int domain = domain_for("ping-json");
     i2a::bench::ChildProcess pong({I2A_CLI, "pong", "--vendor", "cyclonedds", "--domain", std::to_string(domain),
                                    "--quiet", "--timeout", "60"});
@@ -71,7 +80,7 @@ TEST_F(Cli, PingAgainstPongOfTheOtherVendorPrintsJson) {
 
 TEST_F(Cli, EchoPrintsSamplesAsJsonLines) {
     const auto vendors = i2a::mw::compiled_vendors();
-    if (vendors.empty()) GTEST_SKIP();
+    I2A_CLI_NEEDS(!vendors.empty(), "no DDS vendor compiled in");
     const std::string vendor = vendors.back();
     const int domain = domain_for("echo");
     const std::string out = (dir_ / "echo.out").string();
@@ -102,11 +111,7 @@ TEST_F(Cli, EchoPrintsSamplesAsJsonLines) {
 // of a not printing b's message means something.
 TEST_F(Cli, EchoHonoursPartitions) {
     const auto vendors = i2a::mw::compiled_vendors();
-    if (vendors.empty()) {
-        const char* ci = std::getenv("CI");
-        if (ci != nullptr && std::string(ci) == "true") FAIL() << "CI builds no DDS vendor";
-        GTEST_SKIP() << "no DDS vendor compiled in";
-    }
+    I2A_CLI_NEEDS(!vendors.empty(), "no DDS vendor compiled in");
     const std::string vendor = vendors.front();
     const int domain = domain_for("echo-partition");
     i2a::mw::TransportConfig t;
@@ -158,7 +163,7 @@ TEST_F(Cli, EchoHonoursPartitions) {
 
 TEST_F(Cli, PlannerRunsAsItsOwnProcess) {
     const auto vendors = i2a::mw::compiled_vendors();
-    if (vendors.empty()) GTEST_SKIP();
+    I2A_CLI_NEEDS(!vendors.empty(), "no DDS vendor compiled in");
     // The planner process uses one vendor, this test (the "controller") the other when both exist.
     const std::string planner_vendor = vendors.front();
     const std::string here_vendor = vendors.back();
@@ -249,7 +254,7 @@ TEST_F(Cli, DomainOutOfRangeIsRefused) {
 
 TEST_F(Cli, OversizedSampleIsRefused) {
     const auto vendors = i2a::mw::compiled_vendors();
-    if (vendors.empty()) GTEST_SKIP();
+    I2A_CLI_NEEDS(!vendors.empty(), "no DDS vendor compiled in");
     const Result r = i2a("ping --vendor " + vendors.front() + " --domain " + std::to_string(domain_for("big")) +
                          " --size 5MiB --count 1 --timeout 2");
     EXPECT_NE(r.code, 0);
@@ -258,7 +263,7 @@ TEST_F(Cli, OversizedSampleIsRefused) {
 
 TEST_F(Cli, VendorXmlThatDoesNotParseIsNamed) {
     const auto vendors = i2a::mw::compiled_vendors();
-    if (vendors.empty()) GTEST_SKIP();
+    I2A_CLI_NEEDS(!vendors.empty(), "no DDS vendor compiled in");
     const std::string xml = write_file("vendor.xml", "<?xml version=\"1.0\"?>\n<profiles>\n  <participant>\n</profiles>\n");
     const std::string path = write_file("xml.yaml", "transport:\n  vendor_xml: vendor.xml\n");
     for (const auto& vendor : vendors) {
