@@ -175,7 +175,9 @@ int idle(const std::string& vendor, int domain, int agents, double seconds) {
                 chat_out.push_back(p.create_writer<msg::ChatMessage>(out));
             }
         }
-        std::this_thread::sleep_for(std::chrono::seconds(1));  // let discovery settle
+        // Not a wait for a peer (there is none): the participant's start-up announcements come in a
+        // burst over its first second, and that burst is not idle cost.
+        std::this_thread::sleep_for(std::chrono::seconds(1));
         bare = idle_cpu_ms_per_s(seconds);
     }
     {
@@ -191,7 +193,7 @@ int idle(const std::string& vendor, int domain, int agents, double seconds) {
         }
         planner::Gateway gateway(p, qos, std::move(list));
         gateway.start();
-        std::this_thread::sleep_for(std::chrono::seconds(1));
+        std::this_thread::sleep_for(std::chrono::seconds(1));  // the same start-up burst, left out likewise
         served = idle_cpu_ms_per_s(seconds);
     }
     std::cout << "idle CPU, " << vendor << ", " << agents << " agent(s), " << seconds
