@@ -224,8 +224,16 @@ void PlannerEngine::Impl::advance_once() {
 
 // ---- emit ----
 
+// The observation an answer to a stop event is planned on. Online, the step the controller stopped
+// at (the planner thread starts at once; the controller goes on). Offline, algorithm 2's planner
+// step comes after the environment's step: the controller holds the next step until the
+// instruction comes, so the planner sees the state the instruction will be executed from.
+std::uint64_t PlannerEngine::Impl::stop_observation_step() const {
+    return options.planning == PlanningMode::Offline ? pending_stop_step + 1 : pending_stop_step;
+}
+
 bool PlannerEngine::Impl::waiting_for_stop_observation() const {
-    return emit_reason == EmitReason::Stop && (!latest || latest->step < pending_stop_step) &&
+    return emit_reason == EmitReason::Stop && (!latest || latest->step < stop_observation_step()) &&
            Clock::now() - stop_received_at < options.stop_observation_grace;
 }
 

@@ -116,6 +116,7 @@ struct PlannerEngine::Impl {
     AdvanceResult call_advance(const PlannerContext& c, const PlannerMetrics& before, double& ms);
     /// Runs `once` until stopping; nothing it throws leaves the thread.
     void run_loop(const char* name, void (Impl::*once)());
+    std::uint64_t stop_observation_step() const;
     bool waiting_for_stop_observation() const;
     bool emit_due() const;
     std::optional<Clock::time_point> next_emit_wake() const;

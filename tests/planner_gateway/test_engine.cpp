@@ -191,6 +191,32 @@ TEST(PlannerEngine, AStopEventWaitsForTheObservationItBelongsTo) {
     EXPECT_EQ(h.fake->emit_contexts.back().step, 5u);
 }
 
+TEST(PlannerEngine, OfflineAStopIsAnsweredOnTheObservationOfTheHeldStep) {
+    // Algorithm 2: the planner's step follows the environment's, so the instruction that answers a
+    // stop at step 5 is planned on the observation of step 6, the step the controller holds for it.
+    EngineOptions o;
+    o.planning = PlanningMode::Offline;
+    o.stop_observation_grace = 20s;  // only bounds a lost observation
+    Harness h(o);
+    h.observe(0);
+    ASSERT_TRUE(h.engine->wait_for_instructions(1, 10s));
+    h.observe(5);
+    h.stop_event(1, 5);
+    // The observation of step 5 is already there; an engine that planned on it would have emitted
+    // by the time the next one comes.
+    std::this_thread::sleep_for(200ms);
+    h.observe(6);
+    ASSERT_TRUE(h.engine->wait_for_instructions(2, 10s));
+    std::lock_guard<std::mutex> lock(h.fake->mutex);
+    ASSERT_FALSE(h.fake->emit_contexts.empty());
+    ASSERT_TRUE(h.fake->emit_contexts.back().observation);
+    EXPECT_EQ(h.fake->emit_contexts.back().observation->step, 6u);
+    ASSERT_FALSE(h.fake->contexts.empty());  // offline: the serial advance before the emit
+    ASSERT_TRUE(h.fake->contexts.back().observation);
+    EXPECT_EQ(h.fake->contexts.back().observation->step, 6u);
+    EXPECT_EQ(h.issued()[1].issued_step, 6u);
+}
+
 TEST(PlannerEngine, FixedCadenceIssuesEveryKSteps) {
     EngineOptions o;
     o.mode.kind = InstructionMode::Kind::FixedCadence;

@@ -77,9 +77,11 @@ struct EngineOptions {
     /// An emit that produced nothing is retried when the planner's draft may have changed (an
     /// advance finished, a stop event came) and at the latest after this long.
     std::chrono::milliseconds emit_retry_interval{500};
-    /// After a stop event for step s, emit waits up to this long for the observation of step s:
-    /// the two topics are not ordered with each other, and the next instruction should be planned
-    /// on the view the controller stopped at.
+    /// After a stop event for step s, emit waits up to this long for the observation of step s
+    /// (online: the view the controller stopped at; the two topics are not ordered with each
+    /// other) or of step s + 1 (offline: the step the controller holds for the instruction, as in
+    /// algorithm 2, where the planner's step follows the environment's). Offline with a control
+    /// period longer than this, the planner starts on the observation of step s.
     std::chrono::milliseconds stop_observation_grace{200};
     /// A refused instruction write is retried after this long, doubling up to max_publish_backoff.
     std::chrono::milliseconds publish_backoff{50};
