@@ -1,8 +1,10 @@
 // The built-in point world (the first environment of the runtime; see registry.hpp).
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <random>
+#include <thread>
 
 #include "i2a/agent/registry.hpp"
 #include "i2a/core/error.hpp"
@@ -22,7 +24,8 @@ struct Point {
 
 class PointWorld final : public Environment {
 public:
-    PointWorld(std::size_t agents, std::uint64_t horizon) : points_(agents), horizon_(horizon) {}
+    PointWorld(std::size_t agents, std::uint64_t horizon, std::chrono::nanoseconds step_work)
+        : points_(agents), horizon_(horizon), step_work_(step_work) {}
 
     std::string_view kind() const noexcept override { return "point"; }
     EnvironmentInfo info() const override {
@@ -46,6 +49,7 @@ public:
         steps_ = 0;
     }
     void step(const std::vector<msg::Action>& actions) override {
+        if (step_work_.count() > 0) std::this_thread::sleep_for(step_work_);
         for (std::size_t i = 0; i < points_.size(); ++i) {
             Point& p = points_[i];
             const int a = actions[i].has_discrete ? actions[i].discrete : 0;
@@ -83,6 +87,7 @@ public:
 private:
     std::vector<Point> points_;
     std::uint64_t horizon_;
+    std::chrono::nanoseconds step_work_;
     std::uint64_t steps_ = 0;
 };
 
@@ -150,9 +155,13 @@ EnvironmentKind point_world_kind() {
     k.name = "point";
     k.description = "a 2-D point per agent that moves towards a goal (4 features, 5 discrete actions)";
     k.make = [](const EnvironmentSetup& s) -> std::unique_ptr<Environment> {
-        s.params.expect_keys({"horizon"});
+        s.params.expect_keys({"horizon", "step_ms"});
         const auto horizon = static_cast<std::uint64_t>(s.params.get_int("horizon", 200, 1, 100000000));
-        return std::make_unique<PointWorld>(s.agents.size(), s.horizon > 0 ? s.horizon : horizon);
+        // The time a simulator's step would take, spent (slept) inside step(): after the joint
+        // action is in and before the next observations go out, as algorithm 2's P.step.
+        const double step_ms = s.params.get_double("step_ms", 0.0, 0.0, 60000.0);
+        const auto work = std::chrono::nanoseconds(static_cast<std::int64_t>(step_ms * 1e6));
+        return std::make_unique<PointWorld>(s.agents.size(), s.horizon > 0 ? s.horizon : horizon, work);
     };
     k.make_controller = [](const EnvironmentSetup&, std::size_t) -> std::unique_ptr<ScriptedController> {
         return std::make_unique<PointController>();

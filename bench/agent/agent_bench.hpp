@@ -16,8 +16,10 @@ namespace i2a::bench {
 
 /// `i2a bench async`: online against offline planning against no planner at all (the paper's
 /// table "async": Minecraft Diamond, 37.5 env steps/s online, 13.4 offline). One point-world agent
-/// with the `tiny` learned controller (seeded random weights) runs in lock-step with a shortest step
-/// of `control_period`, so the environment steps at that rate unless the agent holds it; every
+/// with the `tiny` learned controller (seeded random weights) runs in lock-step against a point
+/// world whose own step takes `env_step` (spent after the actions are in, as algorithm 2's P.step,
+/// so it never overlaps a wait of the agent's), so the environment steps at about that rate unless
+/// the agent holds it; every
 /// instruction ends after `steps_per_instruction` steps (the stop timer; the stop head is never
 /// heeded); a replay planner stands in for the VLM with log-normal call latencies (online: advance
 /// and emit; offline: the advance of its one serial step). The three runs go at the same time, each
@@ -25,7 +27,7 @@ namespace i2a::bench {
 struct AsyncBenchOptions {
     std::string vendor;           ///< empty: the first compiled-in vendor
     std::int32_t domain_id = 93;  ///< online on this domain, offline on +1, controller-only on +2
-    std::chrono::nanoseconds control_period{26'666'667};  ///< 1 / 37.5 s
+    std::chrono::nanoseconds env_step{26'666'667};  ///< 1 / 37.5 s, the paper's online rate
     std::uint64_t steps_per_instruction = 25;
     /// Offline instructions to wait for; the online and controller-only runs take as many steps as
     /// the offline one (instructions x steps_per_instruction).

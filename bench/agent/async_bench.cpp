@@ -80,7 +80,11 @@ json run_async_bench(const AsyncBenchOptions& o, std::ostream* progress) {
         dir.write("offline.yaml", replay_text(o.offline_latency, planner::LatencyModel{}, o.latency_seed));
     const std::string only_file = dir.write("controller_only.yaml", "loop: true\ninstructions: [go to the goal]\n");
 
-    PointRun head{vendor, o.domain_id, o.control_period, horizon, "online", std::chrono::seconds(1)};
+    // No shortest step: the environment's own work paces it, and a held step costs the wait plus
+    // that work, as in algorithm 2's serial loop (a shortest step would overlap the two).
+    PointRun head{vendor, o.domain_id, std::chrono::nanoseconds(0), horizon, "online", std::chrono::seconds(1)};
+    const double env_step_ms = static_cast<double>(o.env_step.count()) / 1e6;
+    head.env_step_ms = env_step_ms;
     std::vector<ModeRun> runs(3);
     runs[0].name = "online";
     runs[0].yaml = point_scenario_head(head) + agent_yaml(online_file, timer_stop);
@@ -102,7 +106,7 @@ json run_async_bench(const AsyncBenchOptions& o, std::ostream* progress) {
     if (progress != nullptr) {
         *progress << "bench async: " << vendor << ", online, offline and controller-only at once, " << horizon
                   << " lock-steps each (" << o.instructions << " instructions of " << o.steps_per_instruction
-                  << " steps), shortest step " << fixed(static_cast<double>(o.control_period.count()) / 1e6, 3) << " ms"
+                  << " steps), environment step " << fixed(env_step_ms, 3) << " ms"
                   << std::endl;
     }
     std::vector<std::thread> threads;
@@ -148,14 +152,14 @@ json run_async_bench(const AsyncBenchOptions& o, std::ostream* progress) {
     j["blocking_steps_mean"] = off.instructions > 0 ? static_cast<double>(off.blocking_steps) / off.instructions : 0.0;
     j["blocking_ms_mean"] = off.instructions > 0 ? off.blocking_ms / static_cast<double>(off.instructions) : 0.0;
     j["blocking_periods_mean"] =
-        j["blocking_ms_mean"].get<double>() / (static_cast<double>(o.control_period.count()) / 1e6);
+        j["blocking_ms_mean"].get<double>() / env_step_ms;
     j["target_online_over_controller_only"] = target_online_over_controller_only;
     j["target_online_over_offline"] = paper_online_over_offline;
     j["paper"] = json{{"online_steps_per_s", 37.5},
                       {"offline_steps_per_s", 13.4},
                       {"staleness_mean", 51.2},
                       {"blocking_steps_mean", 35.4}};
-    j["control_period_ms"] = static_cast<double>(o.control_period.count()) / 1e6;
+    j["env_step_ms"] = env_step_ms;
     j["steps_per_instruction"] = o.steps_per_instruction;
     j["instructions"] = o.instructions;
     j["latency_model_ms"] =
@@ -166,8 +170,9 @@ json run_async_bench(const AsyncBenchOptions& o, std::ostream* progress) {
     j["notes"] = json{
         {"setup",
          "one point-world agent, the tiny learned controller with seeded random weights (its stop head is never "
-         "heeded: threshold 1), lock-step with a shortest step of control_period_ms (1/37.5 s), so the environment "
-         "steps at 37.5/s unless the agent holds a step; each instruction ends after steps_per_instruction steps "
+         "heeded: threshold 1), lock-step against a point world whose own step takes env_step_ms (1/37.5 s, slept "
+         "after the joint action is in, as algorithm 2's P.step; no shortest step), so the environment steps at "
+         "about 37.5/s unless the agent holds a step; each instruction ends after steps_per_instruction steps "
          "(stop timer). The three runs go at the same time, each on its own DDS domain."},
         {"online_steps_per_s",
          "environment steps/s, (N - 1) / (t_last - t_first), of the run with online planning: a replay planner "
@@ -176,15 +181,17 @@ json run_async_bench(const AsyncBenchOptions& o, std::ostream* progress) {
         {"offline_steps_per_s",
          "the same with offline planning: when an instruction is due the planner runs advance (log-normal "
          "latency_model_ms.offline) then emit (no latency of its own) while the agent waits and the environment "
-         "holds the step"},
+         "holds the step; the planner's step starts on the observation of the held step (algorithm 2: the planner "
+         "step follows the environment's), so a held step costs the planner's latency plus env_step_ms"},
         {"controller_only_steps_per_s",
          "the same agent and environment with one instruction that never ends: no stop, no planner wait"},
         {"staleness_mean", "online: mean steps from a stop event to the step that consumes the next instruction"},
         {"blocking_steps_mean",
          "offline: the runtime's blocking_steps (steps at which the controller waited for an instruction) divided by "
          "instructions consumed; in lock-step the environment holds the step, so this is 1 per instruction, and "
-         "blocking_periods_mean = (wait time per instruction, blocking_ms_mean) / control period is the number of "
-         "control steps the wait would have taken (the paper's 35.4)"},
+         "blocking_periods_mean = (wait time per instruction, blocking_ms_mean) / env_step_ms is the number of "
+         "environment steps the wait would have taken (the paper's 35.4); the wait is counted from the stop event, "
+         "so it includes the stopped step's own environment step"},
         {"ratios",
          "online_over_controller_only = online / controller-only (target >= 0.95); online_over_offline = "
          "online / offline (the paper's 2.8)"},
@@ -206,8 +213,8 @@ std::string format_async_bench(const json& r) {
              x.contains("planner_advance_ms") ? fixed(x["planner_advance_ms"]["mean"].get<double>(), 1) : "-",
              std::to_string(x["steps"].get<std::uint64_t>())});
     }
-    std::string out = "i2a bench async (" + r["vendor"].get<std::string>() + ", lock-step, shortest step " +
-                      fixed(r["control_period_ms"].get<double>(), 2) + " ms, " +
+    std::string out = "i2a bench async (" + r["vendor"].get<std::string>() + ", lock-step, environment step " +
+                      fixed(r["env_step_ms"].get<double>(), 2) + " ms, " +
                       std::to_string(r["steps_per_instruction"].get<std::uint64_t>()) + " steps per instruction)\n";
     out += text_table({"mode", "steps/s", "instructions", "staleness", "blocking steps", "advance ms", "steps"}, rows);
     out += "online / controller-only " + fixed(r["online_over_controller_only"].get<double>(), 3) +
@@ -218,7 +225,7 @@ std::string format_async_bench(const json& r) {
            " steps (paper 51.2), blocking steps mean " + fixed(r["blocking_steps_mean"].get<double>(), 1) +
            ", blocking wait " + fixed(r["blocking_ms_mean"].get<double>(), 0) +
            " ms = " + fixed(r["blocking_periods_mean"].get<double>(), 1) +
-           " control periods per instruction (paper: 35.4 blocking steps)\n";
+           " environment steps per instruction (paper: 35.4 blocking steps)\n";
     return out;
 }
 

@@ -71,7 +71,8 @@ std::string latency_yaml(const planner::LatencyModel& m) {
 std::string point_scenario_head(const PointRun& r) {
     const std::string horizon = std::to_string(r.horizon);
     return "transport: {vendor: " + r.vendor + ", domain: " + std::to_string(r.domain_id) + "}\n" +
-           "environment: {kind: point, params: {horizon: " + horizon + "}}\n" +
+           "environment: {kind: point, params: {horizon: " + horizon +
+           (r.env_step_ms > 0 ? ", step_ms: " + fixed(r.env_step_ms, 6) : std::string()) + "}}\n" +
            "run: {mode: lockstep, control_period: " + duration_yaml(r.period) +
            ", deadline: " + duration_yaml(r.deadline) + ", episodes: 1, horizon: " + horizon +
            ", seed: 1, planning: " + r.planning + "}\n" +

@@ -49,6 +49,7 @@ struct PointRun {
     std::uint64_t horizon = 100;
     std::string planning = "online";
     std::chrono::nanoseconds deadline{std::chrono::seconds(1)};
+    double env_step_ms = 0.0;  ///< the point world's own work per step (`step_ms`), after the actions are in
 };
 std::string point_scenario_head(const PointRun& run);
 

@@ -78,6 +78,7 @@ TEST(Scenario, EveryMistakeNamesTheFileTheLineAndTheKey) {
         {"environment planner", env + "agents:\n  - id: a\n    controller: {kind: scripted}\n    planner: {kind: environment}\n",
          ":5: 'agents[0].planner.kind': the point environment has no planner of its own"},
         {"env param", "environment: {kind: point, params: {horizn: 5}}\n" + agent, ":1: 'environment.params.horizn': unknown key"},
+        {"env step time", "environment: {kind: point, params: {step_ms: -1}}\n" + agent, ":1: 'environment.params.step_ms'"},
         {"stop", env + "agents:\n  - id: a\n    controller: {kind: scripted}\n    planner: {kind: replay, file: r.yaml}\n"
                        "    stop: {threshold: 2}\n",
          ":6: 'agents[0].stop.threshold': must be in (0, 1]"},
