@@ -129,16 +129,19 @@ TEST(Runtime, AnInstructionThatArrivesMidStepIsTakenAtTheNextStep) {
     ASSERT_TRUE(act.wait_for_matched(1, 20s));
     ASSERT_TRUE(obs.wait_for_matched(1, 20s));
     ASSERT_TRUE(ins.wait_for_matched(1, 20s));
-    auto action_for = [&](std::uint64_t step) -> std::optional<msg::Action> {
+    auto action_for_within = [&](std::uint64_t step, std::chrono::milliseconds timeout) -> std::optional<msg::Action> {
         std::optional<msg::Action> got;
-        eventually([&] {
-            while (auto a = act.take_one()) {
-                if (a->step == step) got = a;
-            }
-            return got.has_value();
-        });
+        eventually(
+            [&] {
+                while (auto a = act.take_one()) {
+                    if (a->step == step) got = a;
+                }
+                return got.has_value();
+            },
+            timeout);
         return got;
     };
+    auto action_for = [&](std::uint64_t step) { return action_for_within(step, 20s); };
     auto instruct = [&](std::uint64_t id, const std::string& text) {
         msg::Instruction i;
         i.agent_id = "boundary";
@@ -155,40 +158,55 @@ TEST(Runtime, AnInstructionThatArrivesMidStepIsTakenAtTheNextStep) {
         ASSERT_TRUE(obs.write(o));
     };
 
+    // Warm-up steps until one is answered: each side learns of the other's endpoint on its own,
+    // so a volatile sample written just after one side matched can be dropped by the other
+    // (Fast DDS, under load). From `t` on, every sample is known to get through.
+    std::uint64_t t = 0;
+    std::optional<msg::Action> warm;
+    for (; t < 20 && !warm; ++t) {
+        observe(t);
+        warm = action_for_within(t, 1s);
+    }
+    ASSERT_TRUE(warm) << "no warm-up step was answered; the agent wrote " << agent.metrics().steps << " actions";
+
     instruct(1, "first");
     ASSERT_TRUE(eventually([&] { return agent.metrics().instructions_received == 1; }));
-    observe(0);
-    auto a0 = action_for(0);
+    observe(t);
+    auto a0 = action_for(t);
     ASSERT_TRUE(a0);
     EXPECT_EQ(a0->instruction_id, 1u);
 
     {
         std::lock_guard<std::mutex> lock(rec->mutex);
-        rec->block_at = 1;
+        rec->block_at = t + 1;
     }
-    observe(1);
+    observe(t + 1);
     {
         std::unique_lock<std::mutex> lock(rec->mutex);
-        ASSERT_TRUE(rec->cv.wait_for(lock, 20s, [&] { return rec->in_step == 1; }));
+        ASSERT_TRUE(rec->cv.wait_for(lock, 20s, [&] { return rec->in_step == t + 1; }));
     }
-    instruct(2, "second");  // arrives while step 1 runs
+    instruct(2, "second");  // arrives while step t + 1 runs
     ASSERT_TRUE(eventually([&] { return agent.metrics().instructions_received == 2; }));
     {
         std::lock_guard<std::mutex> lock(rec->mutex);
         rec->block_at = ~0ull;
         rec->cv.notify_all();
     }
-    auto a1 = action_for(1);
+    auto a1 = action_for(t + 1);
     ASSERT_TRUE(a1);
     EXPECT_EQ(a1->instruction_id, 1u) << "the step that was running keeps the instruction it started with";
-    observe(2);
-    auto a2 = action_for(2);
+    observe(t + 2);
+    auto a2 = action_for(t + 2);
     ASSERT_TRUE(a2);
     EXPECT_EQ(a2->instruction_id, 2u) << "the next step takes the new one";
     agent.stop();
     std::lock_guard<std::mutex> lock(rec->mutex);
-    const std::vector<std::pair<std::uint64_t, std::string>> expected = {{0, "first"}, {1, "first"}, {2, "second"}};
-    EXPECT_EQ(rec->seen, expected);
+    std::vector<std::pair<std::uint64_t, std::string>> seen;
+    for (const auto& s : rec->seen) {
+        if (s.first >= t) seen.push_back(s);
+    }
+    const std::vector<std::pair<std::uint64_t, std::string>> expected = {{t, "first"}, {t + 1, "first"}, {t + 2, "second"}};
+    EXPECT_EQ(seen, expected);
 }
 
 // ---- a late-joining agent gets the instruction in force ----
