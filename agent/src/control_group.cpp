@@ -140,6 +140,7 @@ void ControlGroup::start_waiting(Member& m, std::uint64_t step) {
     if (began) {
         c.waiting = true;
         c.wait_start = Clock::now();
+        m.waiting_step.store(step, std::memory_order_relaxed);
         m.waiting.store(true, std::memory_order_release);
     }
     // At once rather than at the next heartbeat: a lock-step environment holds the step named
@@ -147,6 +148,7 @@ void ControlGroup::start_waiting(Member& m, std::uint64_t step) {
     // announced again when the next observation comes.
     c.waiting_status.step = step;
     c.waiting_status.stamp_ns = wall_ns();
+    m.waiting_step.store(step, std::memory_order_relaxed);
     if (!m.status->write(c.waiting_status)) {
         std::lock_guard<std::mutex> lock(m.metrics_mutex);
         ++m.counters.write_failures;

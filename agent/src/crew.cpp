@@ -207,7 +207,11 @@ void Crew::take_instruction(Member& m) {
 void Crew::send_heartbeat(Member& m, msg::AgentState state) {
     msg::AgentStatus& h = m.dds.heartbeat;
     h.state = state;
-    h.step = m.last_step.load(std::memory_order_relaxed);
+    // A waiting agent names the step it holds, as its own announcement did: a lock-step
+    // environment holds only that step, and a heartbeat naming the last step acted on would undo
+    // the announcement (the environment then misses the held step at its deadline).
+    h.step = state == msg::AgentState::Waiting ? m.waiting_step.load(std::memory_order_relaxed)
+                                               : m.last_step.load(std::memory_order_relaxed);
     h.stamp_ns = wall_ns();
     {
         std::lock_guard<std::mutex> lock(m.metrics_mutex);

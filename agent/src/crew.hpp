@@ -143,6 +143,7 @@ struct Member {
     } control;
 
     std::atomic<bool> waiting{false};       // published by the controller thread for the heartbeat
+    std::atomic<std::uint64_t> waiting_step{0};  // the step a wait holds (stored before `waiting`)
     std::atomic<std::uint64_t> last_step{0};
 
     ControlGroup* group = nullptr;          // wakes it when a waiting agent's instruction comes
