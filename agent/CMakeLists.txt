@@ -5,6 +5,7 @@ add_library(i2a_agent
   src/control_group.cpp
   src/crew.cpp
   src/environment_node.cpp
+  src/guard.cpp
   src/point_world.cpp
   src/qos_defaults.cpp
   src/registry.cpp

@@ -71,6 +71,14 @@ ControlGroup::ControlGroup(std::vector<Member*> members) : members_(std::move(me
         m->control.stop.agent_id = m->config.id;
         m->control.waiting_status.agent_id = m->config.id;
         m->control.waiting_status.state = msg::AgentState::Waiting;
+        if (m->config.guard.enabled) {
+            ActionSpace space;
+            space.discrete = m->config.discrete_actions;
+            space.continuous = m->config.continuous_actions;
+            space.noop = m->config.noop_action;
+            m->control.guard.emplace(m->config.guard, space);
+            m->counters.guarded = true;
+        }
     }
 }
 
@@ -222,6 +230,7 @@ bool ControlGroup::prepare(std::size_t i) {
             }
             c.episode = o.episode;
             c.seen_any = true;
+            if (c.guard) c.guard->reset();
             c.steps_in_instruction = 0;
             c.unchanged_steps = 0;
             c.last_features.clear();
@@ -332,10 +341,13 @@ void ControlGroup::finish(Member& m, std::size_t i, std::int32_t discrete, const
     a.continuous.assign(continuous, continuous + continuous_size);
     a.instruction_id = c.in_force ? c.slot.ref.id : 0;
     a.p_stop = p_stop;
+    // The actuation guard sees every action this agent writes, whatever produced it.
+    if (c.guard) (void)c.guard->apply(a, Clock::now());
     const bool written = static_cast<bool>(m.actions->write(a));
     const auto now = Clock::now();
     {
         std::lock_guard<std::mutex> lock(m.metrics_mutex);
+        if (c.guard) m.counters.guard = c.guard->counters();
         if (!written) ++m.counters.write_failures;
         if (m.counters.steps == 0) c.first_step = now;
         c.last_step = now;

@@ -56,6 +56,8 @@ void build_member(Member& m) {
     }
     m.dds.heartbeat.agent_id = cfg.id;
     m.dds.heartbeat.counters = {{"steps", 0}, {"instructions", 0}, {"stop_events", 0}};
+    // What the actuation guard did to this agent's own actions (the environment counts its own).
+    if (cfg.guard.enabled) m.dds.heartbeat.counters.insert(m.dds.heartbeat.counters.end(), {{"guard_clamped", 0}, {"guard_rejected", 0}});
     m.counters.id = cfg.id;
 }
 
@@ -214,6 +216,10 @@ void Crew::send_heartbeat(Member& m, msg::AgentState state) {
         h.counters[0].value = static_cast<std::int64_t>(m.counters.steps);
         h.counters[1].value = static_cast<std::int64_t>(m.counters.instructions);
         h.counters[2].value = static_cast<std::int64_t>(m.counters.stop_events);
+        if (h.counters.size() == 5) {
+            h.counters[3].value = static_cast<std::int64_t>(m.counters.guard.clamped);
+            h.counters[4].value = static_cast<std::int64_t>(m.counters.guard.rejected);
+        }
     }
     if (!m.status->write(h)) {
         std::lock_guard<std::mutex> lock(m.metrics_mutex);

@@ -139,6 +139,7 @@ struct Member {
         msg::StopEvent stop;
         msg::AgentStatus waiting_status;
         std::unique_ptr<ScriptedController> scripted;
+        std::optional<ActionGuard> guard;  // AgentConfig::guard, when enabled
         std::chrono::steady_clock::time_point first_step{}, last_step{};
     } control;
 

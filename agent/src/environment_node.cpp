@@ -4,6 +4,7 @@
 #include <atomic>
 #include <condition_variable>
 #include <mutex>
+#include <optional>
 #include <thread>
 #include <unordered_map>
 
@@ -31,6 +32,8 @@ struct Seat {
     bool lost = false;
     msg::AgentState state = msg::AgentState::Starting;
     std::uint64_t status_step = 0;
+    std::optional<ActionGuard> guard;
+    bool violation_logged = false;
 };
 
 }  // namespace
@@ -110,23 +113,42 @@ struct EnvironmentNode::Impl {
                 ++metrics.refused_other_episode;
                 continue;
             }
-            if (options.mode == StepMode::LockStep) {
-                if (a.step != step || s.answered) {
-                    ++metrics.refused_stale_step;
-                    continue;
+            if (options.mode == StepMode::LockStep && (a.step != step || s.answered)) {
+                ++metrics.refused_stale_step;
+                continue;
+            }
+            if (options.mode == StepMode::RealTime && s.have_latest && a.step < s.action.step) {
+                ++metrics.refused_stale_step;  // older than what it already sent
+                continue;
+            }
+            if (s.guard && s.guard->apply(incoming_action, Clock::now()) != ActionGuard::Verdict::Passed) {
+                const std::size_t i = it->second;
+                metrics.guard[i] = s.guard->counters();
+                if (!s.violation_logged) {
+                    s.violation_logged = true;
+                    pending_log.push_back("agent '" + s.id + "': an action broke its guard limits and was " +
+                                          (metrics.guard[i].rejected > 0 ? "replaced by the no-op" : "clamped") +
+                                          " (counted in env.guard; logged once)");
                 }
+            } else if (s.guard) {
+                metrics.guard[it->second] = s.guard->counters();
+            }
+            if (options.mode == StepMode::LockStep) {
                 s.action = a;
                 s.answered = true;
             } else {
-                if (s.have_latest && a.step < s.action.step) {
-                    ++metrics.refused_stale_step;  // older than what it already sent
-                    continue;
-                }
                 s.action = a;
                 s.have_latest = true;
                 s.answered = a.step == step;
             }
         }
+    }
+
+    std::vector<std::string> pending_log;  // lines found under the mutex, logged after it
+
+    void flush_log() {
+        for (const std::string& line : pending_log) log(line);
+        pending_log.clear();
     }
 
     void take_statuses() {
@@ -152,6 +174,7 @@ struct EnvironmentNode::Impl {
         std::vector<std::size_t> ready;
         waitset.wait(ready, std::max(std::chrono::nanoseconds(0), wait));
         take_actions();
+        flush_log();
         take_statuses();
     }
 
@@ -298,6 +321,7 @@ struct EnvironmentNode::Impl {
         for (Seat& s : seats) {
             s.answered = false;
             s.have_latest = false;
+            if (s.guard) s.guard->reset();
         }
         auto next_tick = Clock::now();
         for (;;) {
@@ -339,6 +363,14 @@ struct EnvironmentNode::Impl {
         s.state = msg::AgentState::Stopped;
         s.step = step;
         for (const Seat& seat : seats) s.counters.push_back({"agent:" + seat.id, 1});
+        {
+            std::lock_guard<std::mutex> lock(mutex);
+            for (std::size_t i = 0; i < seats.size(); ++i) {
+                if (!seats[i].guard) continue;
+                s.counters.push_back({"guard_violations:" + seats[i].id, static_cast<std::int64_t>(metrics.guard[i].total_violations())});
+                s.counters.push_back({"guard_rejected:" + seats[i].id, static_cast<std::int64_t>(metrics.guard[i].rejected)});
+            }
+        }
         // Best-effort by default: say it a few times.
         for (int k = 0; k < 5; ++k) {
             s.stamp_ns = wall_ns();
@@ -411,6 +443,16 @@ EnvironmentNode::EnvironmentNode(std::unique_ptr<Environment> environment, Envir
     m.metrics.kind = std::string(m.env->kind());
     m.metrics.missed_steps.assign(m.seats.size(), 0);
     m.metrics.lost.assign(m.seats.size(), 0);
+    m.metrics.guard.assign(m.seats.size(), GuardCounters{});
+    m.metrics.guarded.assign(m.seats.size(), false);
+    if (!m.options.guards.empty() && m.options.guards.size() != m.seats.size()) {
+        throw ConfigError("", 0, "agents[].guard", "one guard per agent expected");
+    }
+    for (std::size_t i = 0; i < m.options.guards.size(); ++i) {
+        if (!m.options.guards[i].enabled) continue;
+        m.seats[i].guard.emplace(m.options.guards[i], m.info.actions);
+        m.metrics.guarded[i] = true;
+    }
 }
 
 EnvironmentNode::~EnvironmentNode() { stop(); }

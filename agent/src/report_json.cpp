@@ -16,6 +16,14 @@ nlohmann::json figures(const std::vector<Figure>& f) {
     return j;
 }
 
+nlohmann::json guard_json(const GuardCounters& g) {
+    nlohmann::json causes = nlohmann::json::object();
+    for (std::size_t k = 0; k < GuardCounters::causes; ++k) {
+        causes[to_string(static_cast<GuardCounters::Cause>(k))] = g.violations[k];
+    }
+    return {{"actions", g.actions}, {"clamped", g.clamped}, {"rejected", g.rejected}, {"violations", causes}};
+}
+
 }  // namespace
 
 std::string report_json(const RunReport& r) {
@@ -55,7 +63,9 @@ std::string report_json(const RunReport& r) {
             j["chat_sent"] = nullptr;
             j["chat_received"] = nullptr;
         }
+        j["guard"] = a.guarded ? guard_json(a.guard) : nlohmann::json(nullptr);
         if (i < r.env.missed_steps.size()) {
+            j["guard_env"] = r.env.guarded[i] ? guard_json(r.env.guard[i]) : nlohmann::json(nullptr);
             j["missed_steps"] = r.env.missed_steps[i];
             j["lost"] = r.env.lost[i];
         } else {
@@ -87,6 +97,11 @@ std::string report_json(const RunReport& r) {
         env["refused_actions"] = {{"unknown_agent", r.env.refused_unknown_agent},
                                   {"stale_step", r.env.refused_stale_step},
                                   {"other_episode", r.env.refused_other_episode}};
+        nlohmann::json guards = nlohmann::json::array();
+        for (std::size_t i = 0; i < r.env.guard.size(); ++i) {
+            guards.push_back(r.env.guarded[i] ? guard_json(r.env.guard[i]) : nlohmann::json(nullptr));
+        }
+        env["guard"] = guards;  // per agent, in the scenario's order; null: no guard
         nlohmann::json per_episode = nlohmann::json::array();
         for (const auto& f : r.env.episode_figures) per_episode.push_back(figures(f));
         env["per_episode"] = per_episode;

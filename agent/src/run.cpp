@@ -34,6 +34,7 @@ EnvironmentNodeOptions node_options(const Scenario& s, const RunOptions& o) {
     n.episodes = s.run.episodes;
     n.horizon = s.run.horizon;
     n.seed = s.run.seed;
+    for (const ScenarioAgent& a : s.agents) n.guards.push_back(a.guard);
     n.log = o.log;
     return n;
 }

@@ -3,6 +3,7 @@
 // components' loaders (transport and qos: the middleware; planner and chat: the planner gateway;
 // controller: the controller), all from the same file.
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <iostream>
 #include <set>
@@ -59,6 +60,65 @@ StopGating parse_stop(const yaml::Node& s) {
     if (s.has("stuck_epsilon")) g.stuck_epsilon = static_cast<float>(s["stuck_epsilon"].as_double());
     if (g.max_steps > 0 && g.max_steps < g.min_steps) s["max_steps"].fail("must not be below min_steps");
     return g;
+}
+
+// `guard:` of one agent; checked against the action space once the environment is known.
+ActionGuardLimits parse_guard(const yaml::Node& g) {
+    ActionGuardLimits l;
+    if (!g.defined()) return l;
+    g.expect_keys({"continuous", "discrete", "max_change", "max_rate", "on_violation"});
+    l.enabled = true;
+    if (g.has("continuous")) {
+        const yaml::Node c = g["continuous"];
+        const std::vector<yaml::Node> items = c.elements();
+        const auto bound = [](const yaml::Node& pair) {
+            const std::vector<yaml::Node> lh = pair.elements();
+            if (lh.size() != 2) pair.fail("expected [low, high]");
+            ActionGuardLimits::Bound b{static_cast<float>(lh[0].as_double()), static_cast<float>(lh[1].as_double())};
+            if (!(std::isfinite(b.low) && std::isfinite(b.high) && b.low <= b.high)) pair.fail("needs finite low <= high");
+            return b;
+        };
+        if (!items.empty() && items.front().is_scalar()) {
+            l.continuous.push_back(bound(c));  // one [low, high] for every dimension
+        } else {
+            for (const yaml::Node& pair : items) l.continuous.push_back(bound(pair));
+            if (l.continuous.empty()) c.fail("expected [low, high] or a list of [low, high] per dimension");
+        }
+    }
+    if (g.has("discrete")) {
+        for (const yaml::Node& d : g["discrete"].elements()) l.discrete.push_back(static_cast<std::int32_t>(d.as_int(0, INT32_MAX)));
+        if (l.discrete.empty()) g["discrete"].fail("an empty allowlist would allow only the no-op: leave the key out instead");
+    }
+    if (g.has("max_change")) {
+        const double v = g["max_change"].as_double();
+        if (!(v > 0.0 && std::isfinite(v))) g["max_change"].fail("must be a positive number");
+        l.max_change = static_cast<float>(v);
+    }
+    if (g.has("max_rate")) {
+        l.max_rate = g["max_rate"].as_double();
+        if (!(l.max_rate > 0.0 && std::isfinite(l.max_rate))) g["max_rate"].fail("must be a positive number (actions per second)");
+    }
+    if (g.has("on_violation")) {
+        l.on_violation = static_cast<ActionGuardLimits::OnViolation>(g["on_violation"].as_choice({"clamp", "reject"}));
+    }
+    return l;
+}
+
+// The guard against the environment's action space: one bound for all dimensions is spread out.
+void check_guard(ActionGuardLimits& l, const yaml::Node& g, const ActionSpace& space) {
+    if (!l.enabled) return;
+    if (l.continuous.size() == 1 && space.continuous > 1) l.continuous.assign(space.continuous, l.continuous.front());
+    if (!l.continuous.empty() && l.continuous.size() != space.continuous) {
+        g["continuous"].fail("gives " + std::to_string(l.continuous.size()) + " bound(s); the action space has " +
+                             std::to_string(space.continuous) + " continuous dimension(s)");
+    }
+    for (std::int32_t d : l.discrete) {
+        if (d >= space.discrete) {
+            g["discrete"].fail("action " + std::to_string(d) + " is not in the action space (" +
+                               std::to_string(space.discrete) + " discrete actions)");
+        }
+    }
+    if (l.max_change > 0.0f && space.continuous == 0) g["max_change"].fail("the action space has no continuous part");
 }
 
 EnvironmentParams parse_params(const yaml::Node& p, int section_line) {
@@ -122,7 +182,7 @@ Scenario load_scenario(const std::string& path, const EnvironmentRegistry& regis
     if (entries.empty()) agents.fail("needs at least one agent");
     for (std::size_t i = 0; i < entries.size(); ++i) {
         const yaml::Node& a = entries[i];
-        a.expect_keys({"id", "vendor", "controller", "planner", "planning", "gateway", "stop"});
+        a.expect_keys({"id", "vendor", "controller", "planner", "planning", "gateway", "stop", "guard"});
         ScenarioAgent agent;
         agent.id = a["id"].as_string();
         agent.line = a.line();
@@ -140,6 +200,7 @@ Scenario load_scenario(const std::string& path, const EnvironmentRegistry& regis
                              : s.run.planning;
         if (a.has("gateway")) agent.remote_gateway = a["gateway"].as_choice({"local", "remote"}) == 1;
         agent.stop = parse_stop(a["stop"]);
+        agent.guard = parse_guard(a["guard"]);
         const yaml::Node c = a["controller"];
         if (c.is_map() && c.has("kind") && c["kind"].as_choice({"learned", "scripted"}) == 1) {
             agent.controller = ControllerSpec::Kind::Scripted;
@@ -169,6 +230,8 @@ Scenario load_scenario(const std::string& path, const EnvironmentRegistry& regis
         agents.fail("the " + s.environment_kind + " environment takes " + std::to_string(info.agents) +
                     " agent(s) with these params; the scenario names " + std::to_string(s.agents.size()));
     }
+    for (std::size_t i = 0; i < s.agents.size(); ++i) check_guard(s.agents[i].guard, entries[i]["guard"], info.actions);
+    s.actions = info.actions;
     for (std::size_t i = 0; i < s.agents.size(); ++i) {
         const ScenarioAgent& a = s.agents[i];
         if (a.controller != ControllerSpec::Kind::Learned) continue;
@@ -236,6 +299,8 @@ AgentConfig agent_config(const Scenario& s, const EnvironmentRegistry& registry,
     const EnvironmentInfo info = kind.make(s.environment)->info();
     c.noop_action = info.actions.noop;
     c.continuous_actions = info.actions.continuous;
+    c.discrete_actions = info.actions.discrete;
+    c.guard = a.guard;
     if (with_gateway && !a.remote_gateway) {
         c.gateway = a.gateway;
         const Scenario* scenario = &s;

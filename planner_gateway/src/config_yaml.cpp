@@ -15,7 +15,7 @@
 //                                       #   defaults depend on the kind (openai: these; others: none)
 //         limits: {max_instruction_chars: 300, max_message_chars: 500, max_reply_bytes: 256KiB,
 //                  memory_entries: 16, max_memory_entry_chars: 600, max_plan_chars: 2000,
-//                  inbox_history: 16, outbox_history: 8}
+//                  inbox_history: 16, outbox_history: 8, max_quoted_chars: 1000}
 //         # kind: openai
 //         base_url: http://127.0.0.1:8000/v1   # "/chat/completions" is appended
 //         model: Qwen2.5-VL-7B-Instruct
@@ -152,7 +152,8 @@ AdvanceBudget parse_budget(const yaml::Node& node, PlannerKind kind) {
 PlannerLimits parse_limits(const yaml::Node& node) {
     PlannerLimits l;
     node.expect_keys({"max_instruction_chars", "max_message_chars", "max_reply_bytes", "memory_entries",
-                      "max_memory_entry_chars", "max_plan_chars", "inbox_history", "outbox_history"});
+                      "max_memory_entry_chars", "max_plan_chars", "inbox_history", "outbox_history",
+                      "max_quoted_chars"});
     if (node.has("max_instruction_chars")) l.max_instruction_chars = as_size(node["max_instruction_chars"], 1, 1 << 20);
     if (node.has("max_message_chars")) l.max_message_chars = as_size(node["max_message_chars"], 1, 1 << 20);
     if (node.has("max_reply_bytes")) {
@@ -164,6 +165,7 @@ PlannerLimits parse_limits(const yaml::Node& node) {
         l.max_memory_entry_chars = as_size(node["max_memory_entry_chars"], 1, 1 << 20);
     }
     if (node.has("max_plan_chars")) l.max_plan_chars = as_size(node["max_plan_chars"], 1, 1 << 20);
+    if (node.has("max_quoted_chars")) l.max_quoted_chars = as_size(node["max_quoted_chars"], 16, 1 << 20);
     if (node.has("inbox_history")) l.inbox_history = as_size(node["inbox_history"], 0, 4096);
     if (node.has("outbox_history")) l.outbox_history = as_size(node["outbox_history"], 0, 4096);
     return l;

@@ -178,20 +178,23 @@ struct OpenAiPlanner::Impl {
         if (c.may_broadcast) peers += peers.empty() ? "@all" : " (or @all for everyone)";
         char p_stop[16];
         std::snprintf(p_stop, sizeof p_stop, "%.2f", static_cast<double>(c.p_stop));
+        // Everything below that the scenario's author did not write enters the prompt quoted.
+        const std::size_t quote = config.limits.max_quoted_chars;
         return {
             {"agent_id", c.agent_id},
             {"task", config.task.empty() ? "(not given: infer it from what you see)" : config.task},
             {"step", std::to_string(c.step)},
-            {"memory", memory_text.empty() ? "(empty)" : memory_text},
-            {"plan", plan.empty() ? "(none yet)" : plan},
-            {"draft", draft.empty() ? "(none yet)" : draft},
+            {"memory", memory_text.empty() ? "(empty)" : quote_untrusted("your notes", memory_text, quote * 4)},
+            {"plan", plan.empty() ? "(none yet)" : quote_untrusted("your plan", plan, quote * 2)},
+            {"draft", draft.empty() ? "(none yet)" : quote_untrusted("your draft", draft, quote)},
             {"p_stop", p_stop},
-            {"feedback", feedback_text(c)},
-            {"instruction", c.instruction.empty() ? "(none: the controller acts on its own)" : c.instruction},
-            {"inbox", chat_lines(inbox, c.agent_id, "(none)")},
-            {"outbox", chat_lines(outbox, c.agent_id, "(none)")},
-            {"peers", peers.empty() ? "(you may not send messages)" : peers},
-            {"text_state", text_state(c, config.openai.max_features)},
+            {"feedback", quote_untrusted("controller feedback", feedback_text(c), quote)},
+            {"instruction", c.instruction.empty() ? "(none: the controller acts on its own)"
+                                                  : quote_untrusted("instruction in force", c.instruction, quote)},
+            {"inbox", chat_lines(inbox, c.agent_id, "(none)", quote)},
+            {"outbox", chat_lines(outbox, c.agent_id, "(none)", quote)},
+            {"peers", peers.empty() ? "(you may not send messages)" : peers},  // the scenario's agent ids
+            {"text_state", text_state(c, config.openai.max_features, quote)},
             {"frames", std::to_string(frames.size())},
             {"max_instruction_chars", std::to_string(config.limits.max_instruction_chars)},
         };

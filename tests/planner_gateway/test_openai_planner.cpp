@@ -224,9 +224,10 @@ TEST(OpenAiPlanner, MultiAgentPromptCarriesPeersInboxAndOutboxAndRepliesMayTalk)
     (void)planner.advance(c);
     const std::string system = body_of(server.requests()[1])["messages"][0]["content"];
     EXPECT_NE(system.find("Teammates: chef_1 (or @all for everyone)"), std::string::npos) << system;
-    EXPECT_NE(system.find("[round 6] chef_1 -> you: I will cut the onions"), std::string::npos) << system;
+    // A peer's message is data: a labelled block, never bare text.
+    EXPECT_NE(system.find("<<chef_1 says (round 6, to you)>>\nI will cut the onions\n<<end>>"), std::string::npos) << system;
     EXPECT_EQ(system.find("I will cut the onions"), system.rfind("I will cut the onions"));
-    EXPECT_NE(system.find("[round 7] you -> chef_1: ok, plates are mine"), std::string::npos) << system;
+    EXPECT_NE(system.find("<<you said (round 7, to chef_1)>>\nok, plates are mine\n<<end>>"), std::string::npos) << system;
 }
 
 TEST(OpenAiPlanner, ABadImageIsCountedAndTheTextStillGoesOut) {

@@ -20,6 +20,7 @@
 #include <string>
 #include <vector>
 
+#include "i2a/agent/guard.hpp"
 #include "i2a/agent/scripted_controller.hpp"
 #include "i2a/controller/config.hpp"
 #include "i2a/middleware/config.hpp"
@@ -75,6 +76,9 @@ struct AgentConfig {
     /// The environment's no-op (sent while an offline agent waits in real-time mode) and action sizes.
     std::int32_t noop_action = 0;
     std::uint32_t continuous_actions = 0;
+    std::int32_t discrete_actions = 0;
+    /// Limits checked before each action is written (guard.hpp); enabled = false: none.
+    ActionGuardLimits guard;
     /// Answer the observation that ends an episode (done) too, with the no-op action. i2a's own
     /// environment node needs no answer to it; a host whose lock-step waits for an answer to every
     /// observation does (examples/existing_dds_app).
@@ -109,6 +113,8 @@ struct AgentMetrics {
     std::uint64_t refused_steps = 0;     ///< observations the controller refused (wrong size, not finite)
     std::uint64_t refused_instructions = 0;  ///< instructions a scripted controller did not understand
     std::uint64_t write_failures = 0;    ///< action, stop event or status writes the transport refused
+    bool guarded = false;                ///< the agent checks its actions (AgentConfig::guard)
+    GuardCounters guard;                 ///< what its guard did
     std::string controller;              ///< "learned tiny fp32 (avx512)", "scripted", ...
     std::optional<planner::GatewayMetrics> planner;  ///< when the gateway runs in this process
 };

@@ -6,7 +6,8 @@
 //    which it applies the no-op for that agent and counts a missed step. An agent whose status says
 //    Waiting for step t (offline planning) holds the step, up to `max_hold`;
 //  - real-time: steps at a fixed rate with each agent's latest action of the episode.
-// Actions from unknown agents, for another step or another episode are counted and never applied.
+// Actions from unknown agents, for another step or another episode are counted and never applied;
+// the others pass the agent's actuation guard (clamped, or replaced by the no-op, and counted).
 // An agent whose heartbeats (i2a/status) stop for the status lease is lost: the others go on and
 // it is not waited for until it is heard again. Episodes reset the environment and count up from
 // 0; the last observation of an episode has done = true. When the run ends the node publishes its
@@ -23,6 +24,7 @@
 
 #include "i2a/agent/agent.hpp"
 #include "i2a/agent/environment.hpp"
+#include "i2a/agent/guard.hpp"
 #include "i2a/middleware/config.hpp"
 #include "i2a/msg/messages.hpp"
 
@@ -52,6 +54,9 @@ struct EnvironmentNodeOptions {
     std::uint64_t episodes = 1;
     std::uint64_t horizon = 0;  ///< steps per episode; 0 = the environment's own
     std::uint64_t seed = 0;     ///< episode e starts from seed + e
+    /// Per agent (empty, or one per agent): the actuation guard this node applies to every action
+    /// it takes for that agent, whoever wrote it (guard.hpp). Disabled limits check nothing.
+    std::vector<ActionGuardLimits> guards;
     /// Called on the node thread after each step (keep it short).
     std::function<void(std::uint64_t episode, std::uint64_t step)> on_step;
     /// Called on the node thread at the end of each episode with its summary figures.
@@ -72,6 +77,8 @@ struct EnvironmentMetrics {
     std::uint64_t refused_unknown_agent = 0;
     std::uint64_t refused_stale_step = 0;
     std::uint64_t refused_other_episode = 0;
+    std::vector<bool> guarded;                ///< per agent: this node guards its actions
+    std::vector<GuardCounters> guard;         ///< per agent: what the node's guard did
     std::uint64_t resends = 0;                ///< observations published again (lock-step)
     std::uint64_t write_failures = 0;
     std::vector<Figure> last_episode;         ///< summary() of the last finished episode

@@ -26,6 +26,12 @@
 //       planning: offline
 //       gateway: local                   # local (in the agent's process) | remote (`i2a planner`)
 //       stop: {threshold: 0.5, min_steps: 1, max_steps: 200, stuck_steps: 0}
+//       guard:                           # optional actuation limits (guard.hpp), enforced by the agent
+//         continuous: [-0.5, 0.5]        #   and again by the environment node: one [low, high] for
+//         discrete: [0, 1, 2]            #   every dimension or a list of them; an allowlist;
+//         max_change: 0.2                #   the largest change per step; actions per second;
+//         max_rate: 40                   #   clamp | reject (reject: the no-op instead)
+//         on_violation: clamp
 //   chat: {mode: decentralised, room: switches, hub: a0}
 //
 // Every error names the file, the line and the key.
@@ -37,6 +43,7 @@
 #include <vector>
 
 #include "i2a/agent/agent.hpp"
+#include "i2a/agent/guard.hpp"
 #include "i2a/agent/registry.hpp"
 #include "i2a/middleware/config.hpp"
 #include "i2a/planner_gateway/config.hpp"
@@ -67,6 +74,7 @@ struct ScenarioAgent {
     bool remote_gateway = false;           ///< its planner runs in another process (`i2a planner`)
     PlanningMode planning = PlanningMode::Online;
     StopGating stop;
+    ActionGuardLimits guard;               ///< enabled = false: no `guard:` section
 };
 
 struct Scenario {
@@ -79,6 +87,7 @@ struct Scenario {
     RunSettings run;
     planner::ChatConfig chat;
     std::vector<ScenarioAgent> agents;
+    ActionSpace actions;  ///< the environment's (what the guards were checked against)
 
     const ScenarioAgent& agent(const std::string& id) const;  ///< throws ConfigError naming the agents
     std::vector<std::string> agent_ids() const;

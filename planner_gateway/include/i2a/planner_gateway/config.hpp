@@ -61,6 +61,9 @@ struct PlannerLimits {
     std::size_t max_plan_chars = 2000;         ///< the draft plan is cut to this
     std::size_t inbox_history = 16;            ///< received chat messages kept for prompts
     std::size_t outbox_history = 8;            ///< sent chat messages kept for prompts
+    /// Longest quoted block of a prompt: each chat message, the environment's text, the draft and
+    /// the instruction in force (the plan may take twice, the memory bank four times this).
+    std::size_t max_quoted_chars = 1000;
 };
 
 /// What a planner may spend on `advance` (the background reasoning call, which for an `openai`
