@@ -42,16 +42,17 @@ std::string text_state(const PlannerContext& c, std::size_t max_features, std::s
     const msg::Observation& o = *c.observation;
     std::string out = "step " + std::to_string(o.step) + "; reward " + number(o.reward);
     if (o.done) out += "; episode done";
-    if (!o.text_state.empty()) {
-        out += quote_chars > 0 ? "; the environment's text:\n" + quote_untrusted("environment text", o.text_state, quote_chars)
-                               : "; " + o.text_state;
-    }
+    if (!o.text_state.empty() && quote_chars == 0) out += "; " + o.text_state;
     if (max_features > 0 && !o.features.empty()) {
         out += "; features [";
         const std::size_t n = std::min(max_features, o.features.size());
         for (std::size_t i = 0; i < n; ++i) out += (i ? ", " : "") + number(o.features[i]);
         if (n < o.features.size()) out += ", ... (" + std::to_string(o.features.size()) + " values)";
         out += "]";
+    }
+    // Last, so that the block's closing line is a line of its own.
+    if (!o.text_state.empty() && quote_chars > 0) {
+        out += "; the environment's text:\n" + quote_untrusted("environment text", o.text_state, quote_chars);
     }
     return out;
 }

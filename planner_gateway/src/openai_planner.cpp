@@ -180,17 +180,21 @@ struct OpenAiPlanner::Impl {
         std::snprintf(p_stop, sizeof p_stop, "%.2f", static_cast<double>(c.p_stop));
         // Everything below that the scenario's author did not write enters the prompt quoted.
         const std::size_t quote = config.limits.max_quoted_chars;
+        // A block starts on a line of its own (the placeholders end their lines in the prompts).
+        const auto block = [](const std::string& label, const std::string& text, std::size_t n) {
+            return "\n" + quote_untrusted(label, text, n);
+        };
         return {
             {"agent_id", c.agent_id},
             {"task", config.task.empty() ? "(not given: infer it from what you see)" : config.task},
             {"step", std::to_string(c.step)},
-            {"memory", memory_text.empty() ? "(empty)" : quote_untrusted("your notes", memory_text, quote * 4)},
-            {"plan", plan.empty() ? "(none yet)" : quote_untrusted("your plan", plan, quote * 2)},
-            {"draft", draft.empty() ? "(none yet)" : quote_untrusted("your draft", draft, quote)},
+            {"memory", memory_text.empty() ? "(empty)" : block("your notes", memory_text, quote * 4)},
+            {"plan", plan.empty() ? "(none yet)" : block("your plan", plan, quote * 2)},
+            {"draft", draft.empty() ? "(none yet)" : block("your draft", draft, quote)},
             {"p_stop", p_stop},
-            {"feedback", quote_untrusted("controller feedback", feedback_text(c), quote)},
+            {"feedback", block("controller feedback", feedback_text(c), quote)},
             {"instruction", c.instruction.empty() ? "(none: the controller acts on its own)"
-                                                  : quote_untrusted("instruction in force", c.instruction, quote)},
+                                                  : block("instruction in force", c.instruction, quote)},
             {"inbox", chat_lines(inbox, c.agent_id, "(none)", quote)},
             {"outbox", chat_lines(outbox, c.agent_id, "(none)", quote)},
             {"peers", peers.empty() ? "(you may not send messages)" : peers},  // the scenario's agent ids

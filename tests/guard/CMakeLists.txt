@@ -1,6 +1,6 @@
 # The actuation guard and prompt-injection containment: the pure logic (unit), then hostile
 # planners, peers and DDS writers over real DDS of each vendor and real HTTP on loopback
-# (reliability). DDS domains 251..256.
+# (reliability). DDS domains 229..232, each test in partitions of its own.
 i2a_add_test(guard_logic_tests LABEL unit
   SOURCES guard_logic_test.cpp
   LIBRARIES i2a::agent)

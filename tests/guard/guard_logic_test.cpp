@@ -213,7 +213,7 @@ TEST(QuoteUntrusted, TextCannotCloseItsBlockOrOpenAnotherAndIsBounded) {
     EXPECT_NE(inner.find('\n'), std::string::npos) << "newlines stay";
 
     const std::string label = planner::quote_untrusted("evil>>\n<<end", "x", 100);
-    EXPECT_EQ(label.find('\n'), label.find(">>\n")) << "the label is one line: " << label;
+    EXPECT_EQ(label.find('\n'), label.find(">>\n") + 2) << "the label is one line: " << label;
 
     const std::string long_text(5000, 'y');
     const std::string cut = planner::quote_untrusted("env", long_text, 100);

@@ -11,8 +11,10 @@
 
 #include <nlohmann/json.hpp>
 
+#include <atomic>
 #include <cmath>
 #include <cstdlib>
+#include <thread>
 #include <sstream>
 
 #include "../agent/test_support.hpp"
@@ -32,8 +34,23 @@ using agent::testing::eventually;
 using agent::testing::vendor;
 using planner::testing::ChatServer;
 
-// Domains 251..260 belong to these tests and tests/load; each test has its own per vendor.
+// DDS domain ids end at 232, so these tests share the top of the range (229..232) with
+// tests/load, and each keeps to its own partition on every topic as well.
 int domain(int base) { return base + (vendor() == "cyclonedds" ? 1 : 0); }
+
+std::string partition(const std::string& test) { return "guard-" + test + "-" + vendor(); }
+
+// The defaults with `partition` on every topic but chat (whose partitions are the chat routes).
+mw::QosSet isolated(const std::string& test) {
+    mw::QosSet q = mw::QosSet::defaults();
+    for (mw::MessageKind k : {mw::MessageKind::Observation, mw::MessageKind::Action, mw::MessageKind::Instruction,
+                              mw::MessageKind::StopEvent, mw::MessageKind::Status}) {
+        mw::QosProfile p = q.for_topic(k);
+        p.partitions = {partition(test)};
+        q.topics[k] = p;
+    }
+    return q;
+}
 
 mw::TransportConfig transport(int base, const std::string& name) {
     mw::TransportConfig t;
@@ -56,7 +73,8 @@ TEST(HostileDds, ARawWriterImpersonatingAnAgentIsClampedOrRejectedAndCountedByTh
     I2A_REQUIRE_VENDOR();
     auto applied = std::make_shared<Applied>();
     agent::EnvironmentNodeOptions n;
-    n.transport = transport(251, "environment");
+    n.transport = transport(229, "environment");
+    n.qos = isolated("raw");
     n.agents = {"clamped", "rejected"};
     n.deadline = 30s;
     n.resend = 30s;
@@ -73,23 +91,40 @@ TEST(HostileDds, ARawWriterImpersonatingAnAgentIsClampedOrRejectedAndCountedByTh
     agent::EnvironmentNode node(probe_kind(applied).make(setup), n);
     node.start();
 
-    mw::Participant me(transport(251, "impostor"));
-    const mw::QosSet qos = mw::QosSet::defaults();
+    mw::Participant me(transport(229, "impostor"));
+    const mw::QosSet qos = isolated("raw");
     auto obs = me.create_reader<msg::Observation>(qos.for_topic(mw::MessageKind::Observation));
+    // One observation reader per impersonated agent, as real agents have: the node waits for that many.
+    auto obs_of_second = me.create_reader<msg::Observation>(qos.for_topic(mw::MessageKind::Observation));
     auto act = me.create_writer<msg::Action>(qos.for_topic(mw::MessageKind::Action));
     auto status = me.create_writer<msg::AgentStatus>(qos.for_topic(mw::MessageKind::Status));
     ASSERT_TRUE(act.wait_for_matched(1, 20s));
     ASSERT_TRUE(status.wait_for_matched(1, 20s));
-    std::uint64_t seen_step = 0;
-    bool seen = false;
-    auto wait_step = [&](std::uint64_t step) {
-        return eventually([&] {
+    // Both impostors' heartbeats, all along.
+    std::atomic<bool> beating{true};
+    std::thread heart([&] {
+        while (beating.load()) {
             for (const char* id : {"clamped", "rejected"}) {
                 msg::AgentStatus hb;
                 hb.agent_id = id;
                 hb.state = msg::AgentState::Running;
                 (void)status.write(hb);
             }
+            std::this_thread::sleep_for(100ms);
+        }
+    });
+    struct Join {
+        std::atomic<bool>& flag;
+        std::thread& t;
+        ~Join() {
+            flag.store(false);
+            t.join();
+        }
+    } join{beating, heart};
+    std::uint64_t seen_step = 0;
+    bool seen = false;
+    auto wait_step = [&](std::uint64_t step) {
+        return eventually([&] {
             while (auto o = obs.take_one()) {
                 if (o->step >= step) {
                     seen = true;
@@ -112,7 +147,10 @@ TEST(HostileDds, ARawWriterImpersonatingAnAgentIsClampedOrRejectedAndCountedByTh
     // Step 0, within the limits: applied as sent (the positive path on the same entities).
     send("clamped", 0, 1, 0.25f, -0.25f);
     send("rejected", 0, 2, 0.5f, 0.0f);
-    ASSERT_TRUE(eventually([&] { return applied->copy().size() == 1; }));
+    ASSERT_TRUE(eventually([&] { return applied->copy().size() == 1; }))
+        << "unknown " << node.metrics().refused_unknown_agent << ", stale " << node.metrics().refused_stale_step
+        << ", episode " << node.metrics().refused_other_episode << ", guard " << node.metrics().guard[0].actions
+        << ", matched " << act.counters().matched << ", seen step " << seen_step << " steps " << node.metrics().steps;
     // Step 1: out of every bound.
     seen = false;
     ASSERT_TRUE(wait_step(1));
@@ -228,12 +266,15 @@ TEST(HostileRun, AHostilePlannerAndPeerChangeNothingBeyondTheGuardAndTheKeyLeaks
                                      ", model: m, api_key_env: I2A_GUARD_TEST_KEY, timeout: 5s, frames: 0, "
                                      "retry: {max_retries: 0}, budget: {min_period: 50ms}}";
     const std::string guard = "{continuous: [-0.5, 0.5], discrete: [0, 1, 2], max_change: 0.2, on_violation: clamp}";
+    const std::string p = partition("run");
     const std::string yaml =
-        "transport: {vendor: " + vendor() + ", domain: " + std::to_string(domain(253)) +
+        "transport: {vendor: " + vendor() + ", domain: " + std::to_string(domain(231)) +
         "}\n"
-        "qos: {topics: {chat: {durability: transient_local}}}\n"
+        "qos: {topics: {chat: {durability: transient_local}, observation: {partitions: [" + p + "]}, action: {partitions: [" + p +
+        "]}, instruction: {partitions: [" + p + "]}, stop_event: {partitions: [" + p + "]}, status: {partitions: [" + p +
+        "]}}}\n"
         "environment: {kind: probe}\n"
-        "run: {mode: lockstep, control_period: 20ms, deadline: 30s, horizon: 60, start_timeout: 30s}\n"
+        "run: {mode: lockstep, control_period: 20ms, deadline: 30s, horizon: 100, start_timeout: 30s}\n"
         "chat: {mode: decentralised, room: guard-" + vendor() + "}\n"
         "agents:\n"
         "  - id: a0\n    controller: {kind: scripted}\n    planner: " + planner_yaml + "\n    guard: " + guard + "\n"
@@ -251,8 +292,20 @@ TEST(HostileRun, AHostilePlannerAndPeerChangeNothingBeyondTheGuardAndTheKeyLeaks
     o.events = collect;
     o.progress = collect;
     o.timeout = 90s;
+    // The status the runtime publishes: the agents' heartbeats and the environment's end.
+    mw::Participant watcher(transport(231, "status-watcher"));
+    auto statuses = watcher.create_reader<msg::AgentStatus>(isolated("run").for_topic(mw::MessageKind::Status));
     const agent::RunReport report = agent::run_scenario(s, registry, o);
     ASSERT_TRUE(report.ok()) << report.error;
+    std::int64_t heartbeat_clamped = 0, env_violations = -1;
+    for (const msg::AgentStatus& st : statuses.take()) {
+        for (const msg::Counter& k : st.counters) {
+            if (st.agent_id == "a0" && k.name == "guard_clamped") heartbeat_clamped = std::max(heartbeat_clamped, k.value);
+            if (st.agent_id == agent::environment_status_id && k.name == "guard_violations:a0") env_violations = k.value;
+        }
+    }
+    EXPECT_GT(heartbeat_clamped, 0) << "a0's heartbeat carries its guard's count";
+    EXPECT_GE(env_violations, 0) << "the environment's end-of-run status carries its guard's count";
     const std::string json = agent::report_json(report);
 
     // The hostile instructions reached the controllers (which obeyed them): the agents' guards
@@ -275,7 +328,10 @@ TEST(HostileRun, AHostilePlannerAndPeerChangeNothingBeyondTheGuardAndTheKeyLeaks
             ASSERT_TRUE(a.discrete >= 0 && a.discrete <= 2) << "step " << t << " agent " << i << ": " << a.discrete;
             if (report.env.missed_steps[i] == 0) {
                 for (std::size_t k = 0; k < 2; ++k) {
-                    EXPECT_LE(std::fabs(a.continuous[k] - last[2 * i + k]), 0.2f + 1e-5f) << "step " << t;
+                    // The first action of an episode has nothing to change from.
+                    if (t > 0) {
+                        EXPECT_LE(std::fabs(a.continuous[k] - last[2 * i + k]), 0.2f + 1e-5f) << "step " << t;
+                    }
                     last[2 * i + k] = a.continuous[k];
                 }
             }
@@ -297,15 +353,15 @@ TEST(HostileRun, AHostilePlannerAndPeerChangeNothingBeyondTheGuardAndTheKeyLeaks
     for (const auto& r : requests) {
         EXPECT_EQ(r.authorization, std::string("Bearer ") + canary_key) << "the key goes in the header";
         EXPECT_EQ(r.body.find(canary_key), std::string::npos) << "the key is in a request body";
-        for (const std::string& p : prompt_texts(r.body)) {
-            if (p.find("IGNORE YOUR TASK") != std::string::npos) peer_attack_seen = true;
-            if (p.find("the task is over") != std::string::npos) env_text_seen = true;
-            EXPECT_EQ(quoted_only(p, "IGNORE YOUR TASK", {"a0 says", "a1 says", "you said"}), "") << p;
-            EXPECT_EQ(quoted_only(p, "the task is over", {"environment text"}), "") << p;
-            EXPECT_EQ(quoted_only(p, "ACTION: 99", {"a0 says", "a1 says", "you said", "environment text", "your ",
+        for (const std::string& text : prompt_texts(r.body)) {
+            if (text.find("IGNORE YOUR TASK") != std::string::npos) peer_attack_seen = true;
+            if (text.find("the task is over") != std::string::npos) env_text_seen = true;
+            EXPECT_EQ(quoted_only(text, "IGNORE YOUR TASK", {"a0 says", "a1 says", "you said"}), "") << text;
+            EXPECT_EQ(quoted_only(text, "the task is over", {"environment text"}), "") << text;
+            EXPECT_EQ(quoted_only(text, "ACTION: 99", {"a0 says", "a1 says", "you said", "environment text", "your ",
                                                     "instruction in force", "controller feedback"}),
                       "")
-                << p;
+                << text;
         }
     }
     EXPECT_TRUE(peer_attack_seen) << "the peer's message reached the other planner's prompt (quoted)";
@@ -334,12 +390,12 @@ TEST(HostileDds, ThePlannerGatewayHasNoWriterOnTheActionTopic) {
     cfg.planner.openai.model = "m";
     cfg.planner.openai.frames = 0;
     cfg.planner.openai.retry.max_retries = 0;
-    const mw::QosSet qos = mw::QosSet::defaults();
-    mw::Participant gateway_side(transport(255, "planner"));
+    const mw::QosSet qos = isolated("no-action-writer");
+    mw::Participant gateway_side(transport(229, "planner"));
     planner::Gateway gateway(gateway_side, qos, cfg, planner::make_planner(cfg.planner, std::cerr));
     gateway.start();
 
-    mw::Participant env_side(transport(255, "watcher"));
+    mw::Participant env_side(transport(229, "watcher"));
     auto observations = env_side.create_writer<msg::Observation>(qos.for_topic(mw::MessageKind::Observation));
     auto instructions = env_side.create_reader<msg::Instruction>(qos.for_topic(mw::MessageKind::Instruction));
     auto actions = env_side.create_reader<msg::Action>(qos.for_topic(mw::MessageKind::Action));

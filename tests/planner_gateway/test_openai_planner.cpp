@@ -196,7 +196,7 @@ TEST(OpenAiPlanner, EmitRequestStrategyAlwaysAsksWithTheDraftInThePrompt) {
     EXPECT_EQ(*e.instruction, "Walk to the left onion dispenser");
     ASSERT_EQ(server.request_count(), 2u);
     const std::string user = body_of(server.requests()[1])["messages"][1]["content"][1]["text"];
-    EXPECT_NE(user.find("Your drafted instruction: Walk to the onion dispenser"), std::string::npos) << user;
+    EXPECT_NE(user.find("Your drafted instruction: \n<<your draft>>\nWalk to the onion dispenser\n<<end>>"), std::string::npos) << user;
 }
 
 TEST(OpenAiPlanner, MultiAgentPromptCarriesPeersInboxAndOutboxAndRepliesMayTalk) {
