@@ -1,6 +1,6 @@
 // bench_load — prints the load / soak figures of one vendor as JSON (load_bench.hpp):
 //   bench_load [--vendor fastdds|cyclonedds] [--domain 231] [--agents 16] [--rate 100]
-//              [--control-agents 32] [--seconds 60]
+//              [--control-agents 32] [--control-rate 20] [--seconds 60]
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -35,6 +35,8 @@ int main(int argc, char** argv) {
             o.chat_rate = x;
         } else if (flag == "--control-agents" && number && x >= 1 && x <= 1024) {
             o.control_agents = static_cast<std::size_t>(x);
+        } else if (flag == "--control-rate" && number && x <= 100000) {
+            o.control_rate = x;
         } else if (flag == "--seconds" && number && x > 0 && x <= 600) {
             o.duration = std::chrono::milliseconds(static_cast<long long>(x * 1000));
         } else {

@@ -258,16 +258,31 @@ LoadReport run_load(const LoadOptions& o) {
             out.stamp_ns = wall_ns();
             if (c.instruction_out->write(out)) c.issued[k] = out.instruction_id;
         };
+        // Each agent's next instruction is due one period after its last one (and its stop event).
+        const auto period = o.control_rate > 0 ? std::chrono::duration_cast<Clock::duration>(
+                                                     std::chrono::duration<double>(1.0 / o.control_rate))
+                                               : Clock::duration::zero();
+        std::vector<Clock::time_point> issued_at(c.issued.size(), Clock::now());
+        std::vector<bool> due(c.issued.size(), false);
         for (std::size_t k = 0; k < c.issued.size(); ++k) issue(k);
         msg::StopEvent s;
         while (reading.load()) {
-            if (!c.stop_in->wait_for_data(20ms)) continue;
-            while (c.stop_in->take_one(s)) {
-                const std::size_t k = index_of(s.agent_id);
-                if (k >= c.stops.size()) continue;
-                c.stop_ms.push_back(since_ms(s.stamp_ns));
-                c.stops[k].add(s.instruction_id);
-                if (writing.load() && s.instruction_id == c.issued[k]) issue(k);
+            const bool any_due = std::find(due.begin(), due.end(), true) != due.end();
+            if (c.stop_in->wait_for_data(any_due ? 1ms : 20ms)) {
+                while (c.stop_in->take_one(s)) {
+                    const std::size_t k = index_of(s.agent_id);
+                    if (k >= c.stops.size()) continue;
+                    c.stop_ms.push_back(since_ms(s.stamp_ns));
+                    c.stops[k].add(s.instruction_id);
+                    if (s.instruction_id == c.issued[k]) due[k] = true;
+                }
+            }
+            const auto now = Clock::now();
+            for (std::size_t k = 0; k < due.size(); ++k) {
+                if (!due[k] || now < issued_at[k] + period || !writing.load()) continue;
+                due[k] = false;
+                issued_at[k] = now;
+                issue(k);
             }
         }
     });

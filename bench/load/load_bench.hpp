@@ -19,6 +19,8 @@ struct LoadOptions {
     std::size_t chat_agents = 8;        ///< participants, each writing and reading the room
     double chat_rate = 100.0;           ///< messages per second per agent
     std::size_t control_agents = 32;    ///< agents whose instructions and stop events go back and forth
+    /// Instruction -> stop-event exchanges per second per agent at most (0 = as fast as they go).
+    double control_rate = 20.0;
     std::chrono::milliseconds duration{5000};
     /// After the writers stop: wait this long at most for what is still in flight (less than
     /// the chat lifespan, so every message counted is within it).
