@@ -231,7 +231,6 @@ Scenario load_scenario(const std::string& path, const EnvironmentRegistry& regis
                     " agent(s) with these params; the scenario names " + std::to_string(s.agents.size()));
     }
     for (std::size_t i = 0; i < s.agents.size(); ++i) check_guard(s.agents[i].guard, entries[i]["guard"], info.actions);
-    s.actions = info.actions;
     for (std::size_t i = 0; i < s.agents.size(); ++i) {
         const ScenarioAgent& a = s.agents[i];
         if (a.controller != ControllerSpec::Kind::Learned) continue;

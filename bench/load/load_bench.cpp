@@ -107,6 +107,7 @@ struct ChatAgent {
     std::vector<Tally> from;  // by sender index
     std::vector<double> latency_ms;
     std::uint64_t written = 0;
+    std::uint64_t refused = 0;
     std::uint64_t taken = 0;
 };
 
@@ -220,7 +221,10 @@ LoadReport run_load(const LoadOptions& o) {
                 m.sequence_number = ++a.written;
                 m.round = a.written;
                 m.stamp_ns = wall_ns();
-                if (!a.writer->write(m)) --a.written;  // refused: not counted as sent
+                if (!a.writer->write(m)) {
+                    --a.written;  // refused: not sent, so the next one reuses the number
+                    ++a.refused;
+                }
                 next += period;
                 std::this_thread::sleep_until(next);
             }
@@ -322,6 +326,7 @@ LoadReport run_load(const LoadOptions& o) {
             r.chat.out_of_order += t.out_of_order;
         }
         chat_ms.insert(chat_ms.end(), chat[i].latency_ms.begin(), chat[i].latency_ms.end());
+        r.chat.refused += chat[i].refused;
     }
     latency_figures(chat_ms, r.chat);
     for (std::size_t k = 0; k < c.issued.size(); ++k) {
@@ -343,6 +348,9 @@ LoadReport run_load(const LoadOptions& o) {
     latency_figures(c.instruction_ms, r.instructions);
     latency_figures(c.stop_ms, r.stop_events);
     r.chat_per_s = r.seconds > 0 ? static_cast<double>(r.chat.received) / r.seconds : 0.0;
+    std::uint64_t written = 0;
+    for (const ChatAgent& a : chat) written += a.written;
+    r.chat_rate = r.seconds > 0 && !chat.empty() ? static_cast<double>(written) / r.seconds / static_cast<double>(chat.size()) : 0.0;
     r.round_trips_per_s = r.seconds > 0 ? static_cast<double>(r.stop_events.received) / r.seconds : 0.0;
     r.rss_peak_kib = rss.peak();
     chat.clear();
@@ -361,7 +369,8 @@ LoadReport run_load(const LoadOptions& o) {
 namespace {
 
 nlohmann::json stream(const StreamFigures& f) {
-    return {{"sent", f.sent},         {"received", f.received}, {"lost", f.lost},     {"duplicated", f.duplicated},
+    return {{"sent", f.sent},         {"refused", f.refused},   {"received", f.received}, {"lost", f.lost},
+            {"duplicated", f.duplicated},
             {"out_of_order", f.out_of_order}, {"p50_ms", f.p50_ms}, {"p99_ms", f.p99_ms}, {"max_ms", f.max_ms}};
 }
 
@@ -374,6 +383,7 @@ std::string load_report_json(const LoadReport& r) {
         {"seconds", r.seconds},
         {"chat", stream(r.chat)},
         {"chat_deliveries_per_s", r.chat_per_s},
+        {"chat_written_per_s_per_agent", r.chat_rate},
         {"instructions", stream(r.instructions)},
         {"stop_events", stream(r.stop_events)},
         {"round_trips_per_s", r.round_trips_per_s},

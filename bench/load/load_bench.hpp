@@ -31,6 +31,7 @@ struct LoadOptions {
 /// One stream's figures.
 struct StreamFigures {
     std::uint64_t sent = 0;        ///< samples written (chat: times the readers that should get each)
+    std::uint64_t refused = 0;     ///< writes the writer refused (back-pressure): not sent, not counted as lost
     std::uint64_t received = 0;    ///< distinct samples taken
     std::uint64_t lost = 0;        ///< expected, never taken
     std::uint64_t duplicated = 0;  ///< taken more than once
@@ -43,6 +44,7 @@ struct LoadReport {
     double seconds = 0.0;            ///< the writing phase
     StreamFigures chat, instructions, stop_events;
     double chat_per_s = 0.0;         ///< chat deliveries per second over the writing phase
+    double chat_rate = 0.0;          ///< messages written per second per agent (against LoadOptions::chat_rate)
     double round_trips_per_s = 0.0;  ///< instruction -> stop event exchanges per second
     long rss_start_kib = 0, rss_peak_kib = 0, rss_end_kib = 0;
     std::string error;               ///< set when the set-up failed (no match, DDS refused)

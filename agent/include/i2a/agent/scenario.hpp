@@ -87,7 +87,6 @@ struct Scenario {
     RunSettings run;
     planner::ChatConfig chat;
     std::vector<ScenarioAgent> agents;
-    ActionSpace actions;  ///< the environment's (what the guards were checked against)
 
     const ScenarioAgent& agent(const std::string& id) const;  ///< throws ConfigError naming the agents
     std::vector<std::string> agent_ids() const;
