@@ -10,7 +10,8 @@ add_library(i2a_agent
   src/registry.cpp
   src/report_json.cpp
   src/run.cpp
-  src/scenario_yaml.cpp)
+  src/scenario_yaml.cpp
+  src/security_init.cpp)
 add_library(i2a::agent ALIAS i2a_agent)
 target_include_directories(i2a_agent
   PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
@@ -33,6 +34,7 @@ add_executable(i2a
   cli/planner_commands.cpp
   cli/plots.cpp
   cli/run_commands.cpp
+  cli/security_commands.cpp
   cli/transport_commands.cpp)
 target_include_directories(i2a PRIVATE cli)
 target_include_directories(i2a SYSTEM PRIVATE ${I2A_OPENCV_INCLUDE_DIR})

@@ -7,6 +7,7 @@ add_library(i2a_middleware
   src/messages.cpp
   src/participant.cpp
   src/qos.cpp
+  src/security.cpp
   src/status.cpp
   src/waitset.cpp)
 add_library(i2a::middleware ALIAS i2a_middleware)

@@ -37,6 +37,8 @@ void add_planner_commands(CLI::App& app, Action& action);
 void add_controller_commands(CLI::App& bench, Action& action);
 /// env kitchen; returns `env`, to which add_run_commands adds the scenario form.
 CLI::App* add_env_commands(CLI::App& app, Action& action);
+/// security init, bench security.
+void add_security_commands(CLI::App& app, CLI::App& bench, Action& action);
 /// run, env SCENARIO, agent.
 void add_run_commands(CLI::App& app, CLI::App& env, Action& action);
 

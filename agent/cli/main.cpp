@@ -41,6 +41,7 @@ int main(int argc, char** argv) {
     i2a::cli::add_planner_commands(app, action);
     CLI::App* env = i2a::cli::add_env_commands(app, action);
     i2a::cli::add_run_commands(app, *env, action);
+    i2a::cli::add_security_commands(app, *bench, action);
 
     try {
         app.parse(argc, argv);

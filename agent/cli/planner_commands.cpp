@@ -123,6 +123,7 @@ int run_planner(const PlannerFlags& f) {
             names += (names.empty() ? "" : "-") + id;
         }
         mc.transport.participant_name = "i2a-planner-" + names;
+        mc.transport.security = mc.security.for_participant("gateway");
         mw::Participant participant(mc.transport);
         std::vector<std::unique_ptr<planner::Planner>> impls = make_planners(f, configs, human_out);
         std::vector<planner::GatewayAgent> agents;

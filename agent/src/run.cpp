@@ -21,9 +21,22 @@ void apply_overrides(Scenario& s, const RunOptions& o) {
     }
 }
 
+// Cyclone DDS 0.10 keeps one permissions document per domain and process (the first secured
+// participant's): a process that runs several of a secured scenario's participants on it runs them
+// all as `gateway`, whose permissions are the union of the agents' (the process holds every one
+// of their keys anyway). Fast DDS keeps each participant's own.
+void one_identity_per_process(Scenario& s, std::size_t participants) {
+    if (!s.middleware.security.enabled() || participants < 2 || s.middleware.transport.vendor != "cyclonedds") return;
+    const auto gateway = s.middleware.security.participants.find("gateway");
+    if (gateway == s.middleware.security.participants.end()) return;  // for_participant names what is missing
+    const mw::SecurityConfig::Identity shared = gateway->second;
+    for (auto& [name, identity] : s.middleware.security.participants) identity = shared;
+}
+
 EnvironmentNodeOptions node_options(const Scenario& s, const RunOptions& o) {
     EnvironmentNodeOptions n;
     n.transport = s.middleware.transport;
+    n.transport.security = s.middleware.security.for_participant("environment");
     n.qos = s.middleware.qos;
     n.agents = s.agent_ids();
     n.mode = s.run.mode;
@@ -111,6 +124,7 @@ RunReport run_with_environment(const Scenario& original, const EnvironmentRegist
                                bool with_agents) {
     Scenario s = original;
     apply_overrides(s, o);
+    one_identity_per_process(s, with_agents ? s.agents.size() + 1 : 1);
     RunReport report;
     report.scenario = s.file;
     report.environment = s.environment_kind;
@@ -154,11 +168,15 @@ RunReport run_agents(const Scenario& original, const EnvironmentRegistry& regist
                      const RunOptions& o) {
     Scenario s = original;
     apply_overrides(s, o);
+    one_identity_per_process(s, ids.size());
     RunReport report;
     report.scenario = s.file;
     report.environment = s.environment_kind;
     AgentGroup agents(configs_for(s, registry, ids, o));
-    EndWatch end(s.middleware.transport, s.middleware.qos, ids);
+    // The watch reads status only: it runs as the process's first agent.
+    mw::TransportConfig watch = s.middleware.transport;
+    if (!ids.empty()) watch.security = s.middleware.security.for_participant(ids.front());
+    EndWatch end(watch, s.middleware.qos, ids);
     const auto t0 = Clock::now();
     agents.start();
     report.interrupted = supervise(o, [&] { return end.ended(); }, [&] {

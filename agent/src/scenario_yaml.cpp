@@ -134,6 +134,9 @@ Scenario load_scenario(const std::string& path, const EnvironmentRegistry& regis
                 for (const auto& v : mw::compiled_vendors()) list += (list.empty() ? "" : ", ") + v;
                 a["vendor"].fail("unknown DDS vendor '" + agent.vendor + "' (compiled in: " + list + ")");
             }
+            if (s.middleware.security.enabled() && agent.vendor != s.middleware.transport.vendor) {
+                a["vendor"].fail(mw::mixed_vendor_refusal(s.middleware.transport.vendor, agent.vendor));
+            }
         }
         agent.planning = a.has("planning")
                              ? static_cast<PlanningMode>(a["planning"].as_choice({"online", "offline"}))
@@ -221,6 +224,7 @@ AgentConfig agent_config(const Scenario& s, const EnvironmentRegistry& registry,
     c.id = a.id;
     c.transport = s.middleware.transport;
     if (!a.vendor.empty()) c.transport.vendor = a.vendor;
+    c.transport.security = s.middleware.security.for_participant(a.id);
     c.qos = s.middleware.qos;
     c.controller.kind = a.controller;
     if (a.controller == ControllerSpec::Kind::Learned) {

@@ -1,6 +1,7 @@
 # i2a_bench_transport — the transport benchmark: i2a ping/pong and, as the reference, the same
 # ping-pong written against each vendor's raw API.
-add_library(i2a_bench_transport STATIC child_process.cpp pingpong.cpp sched_stats.cpp transport_bench.cpp)
+add_library(i2a_bench_transport STATIC child_process.cpp pingpong.cpp sched_stats.cpp security_bench.cpp
+  transport_bench.cpp)
 target_include_directories(i2a_bench_transport PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(i2a_bench_transport PUBLIC i2a::middleware nlohmann_json::nlohmann_json)
 if(I2A_HAVE_FASTDDS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/raw_fastdds.cpp)

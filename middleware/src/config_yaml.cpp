@@ -4,6 +4,7 @@
 #include "i2a/core/error.hpp"
 #include "i2a/middleware/backend_registry.hpp"
 #include "i2a/middleware/config.hpp"
+#include "security_yaml.hpp"
 #include "yaml_node.hpp"
 
 namespace i2a::mw {
@@ -147,6 +148,7 @@ MiddlewareConfig parse_root(const yaml::Node& root) {
     root.expect_scenario_sections();
     out.transport = parse_transport(root["transport"]);
     out.qos = parse_qos(root["qos"], qos_check_for(out.transport.vendor));
+    out.security = parse_security(root["security"]);
     return out;
 }
 
@@ -206,6 +208,9 @@ void override_transport(MiddlewareConfig& config, const std::string& vendor, std
                         const std::string& source) {
     if (!vendor.empty()) {
         (void)qos_check_for(vendor, "--vendor");  // throws, listing the compiled-in vendors
+        if (config.security.enabled() && vendor != config.transport.vendor) {
+            throw ConfigError(source, 0, "--vendor", mixed_vendor_refusal(config.transport.vendor, vendor));
+        }
         config.transport.vendor = vendor;
     }
     if (domain_id > max_domain_id) {

@@ -67,6 +67,43 @@ Domain::Domain(dds_domainid_t id, std::string config, Entity domain)
 
 Domain::~Domain() = default;
 
+void Domain::admit(const ParticipantSecurity& security) {
+    std::lock_guard<std::mutex> lock(members_mutex_);
+    const std::string where = std::string(vendor_name) + ": domain " + std::to_string(id_) + ": ";
+    if (security.enabled()) {
+        if (plain_ > 0) {
+            throw TransportError(where + "a participant with DDS Security as '" + security.name +
+                                 "' cannot join unsecured participants of this process (Cyclone DDS 0.10 refuses "
+                                 "the mix in one domain and process; run it in a process of its own)");
+        }
+        if (secured_ > 0 && security.permissions != identity_) {
+            throw TransportError(where + "a participant with DDS Security as '" + security.name +
+                                 "' cannot join the secured participants of this process, which use the "
+                                 "permissions " + identity_ +
+                                 ": Cyclone DDS 0.10 applies the first secured participant's permissions to every "
+                                 "participant of a domain in a process; run each identity in its own process");
+        }
+        identity_ = security.permissions;
+        ++secured_;
+    } else {
+        if (secured_ > 0) {
+            throw TransportError(where + "an unsecured participant cannot join the participants of this process that "
+                                 "use DDS Security (" + identity_ +
+                                 "): Cyclone DDS 0.10 refuses the mix in one domain and process");
+        }
+        ++plain_;
+    }
+}
+
+void Domain::leave(const ParticipantSecurity& security) noexcept {
+    std::lock_guard<std::mutex> lock(members_mutex_);
+    if (security.enabled()) {
+        if (--secured_ == 0) identity_.clear();
+    } else {
+        --plain_;
+    }
+}
+
 std::shared_ptr<Domain> Domain::acquire(const TransportConfig& transport) {
     const dds_domainid_t id = static_cast<dds_domainid_t>(transport.domain_id);
     const std::string where = "domain " + std::to_string(id);

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <memory>
+#include <mutex>
 #include <string>
 
 #include "cyclone.hpp"
@@ -40,6 +41,15 @@ public:
     /// Whether i2a created the domain (and may delete it).
     bool owned() const noexcept { return static_cast<bool>(domain_); }
 
+    /// Counts a participant of this process in the domain, refusing (i2a::TransportError) what
+    /// Cyclone DDS 0.10 cannot do: its access control keeps one permissions document per domain and
+    /// process — the first secured participant's — and applies it to every later one, and it
+    /// refuses an unsecured participant next to a secured one. So the participants of one domain in
+    /// one process are all unsecured or all of one identity. Thread-safe.
+    void admit(const ParticipantSecurity& security);
+    /// Undoes admit(). Thread-safe.
+    void leave(const ParticipantSecurity& security) noexcept;
+
 private:
     Domain(dds_domainid_t id, std::string config, Entity domain);
     friend struct DomainRegistry;
@@ -47,6 +57,10 @@ private:
     dds_domainid_t id_;
     std::string config_;
     Entity domain_;  // empty for a domain the application created
+    std::mutex members_mutex_;
+    std::string identity_;  // the permissions file of the secured participants, if any
+    int secured_ = 0;
+    int plain_ = 0;
 };
 
 }  // namespace i2a::mw::cyclonedds

@@ -13,6 +13,7 @@
 #include "domain.hpp"
 #include "endpoints.hpp"
 #include "i2a/core/error.hpp"
+#include "security_properties.hpp"
 
 namespace i2a::mw::cyclonedds {
 
@@ -20,14 +21,50 @@ namespace {
 
 class Participant final : public ParticipantBackend {
 public:
-    explicit Participant(const TransportConfig& config) : domain_(Domain::acquire(config)) {
+    explicit Participant(const TransportConfig& config)
+        : domain_(Domain::acquire(config)), security_(config.security) {
         Qos qos(dds_create_qos());
         if (!qos) check(DDS_RETCODE_OUT_OF_RESOURCES, "cannot allocate a QoS object");
         dds_qset_entity_name(qos.get(), config.participant_name.c_str());
-        owned_participant_ = make_entity(dds_create_participant(domain_->id(), qos.get(), nullptr),
-                                         "cannot create a participant on domain " + std::to_string(domain_->id()));
+        // Per participant, as QoS properties (so one process may hold several identities). The
+        // builtin plugins by library name: libddsc finds them next to itself.
+        if (security_.enabled()) {
+            static const char* const plugins[][4] = {
+                {"auth", "dds_security_auth", "init_authentication", "finalize_authentication"},
+                {"crypto", "dds_security_crypto", "init_crypto", "finalize_crypto"},
+                {"access", "dds_security_ac", "init_access_control", "finalize_access_control"}};
+            for (const auto& p : plugins) {
+                const std::string prefix = std::string("dds.sec.") + p[0] + ".library.";
+                dds_qset_prop(qos.get(), (prefix + "path").c_str(), p[1]);
+                dds_qset_prop(qos.get(), (prefix + "init").c_str(), p[2]);
+                dds_qset_prop(qos.get(), (prefix + "finalize").c_str(), p[3]);
+            }
+        }
+        for (const auto& [name, value] : security_file_properties(security_)) {
+            dds_qset_prop(qos.get(), name.c_str(), value.c_str());
+        }
+        std::string what = "cannot create a participant on domain " + std::to_string(domain_->id());
+        if (security_.enabled()) {
+            what += " with DDS Security as '" + security_.name + "' (certificate " + security_.certificate +
+                    ", permissions " + security_.permissions + "; Cyclone DDS's log says which check failed)";
+        }
+        domain_->admit(security_);
+        try {
+            owned_participant_ = make_entity(dds_create_participant(domain_->id(), qos.get(), nullptr), what);
+        } catch (...) {
+            domain_->leave(security_);
+            throw;
+        }
+        admitted_ = true;
         participant_ = handle(owned_participant_);
         domain_id_ = domain_->id();
+    }
+
+    ~Participant() override {
+        if (!admitted_) return;
+        topics_.clear();  // before the participant, as the members would go
+        owned_participant_ = Entity();
+        domain_->leave(security_);
     }
 
     // The application's participant: used, never deleted; its domain is the application's too.
@@ -37,11 +74,11 @@ public:
     std::int32_t domain_id() const noexcept override { return static_cast<std::int32_t>(domain_id_); }
 
     std::unique_ptr<WriterBackend> create_writer(const EndpointSpec& spec, EndpointState& state) override {
-        return make_writer(participant_, topic(spec), spec, state);
+        return explain_refusal(security_, spec, true, [&] { return make_writer(participant_, topic(spec), spec, state); });
     }
 
     std::unique_ptr<ReaderBackend> create_reader(const EndpointSpec& spec, EndpointState& state) override {
-        return make_reader(participant_, topic(spec), spec, state);
+        return explain_refusal(security_, spec, false, [&] { return make_reader(participant_, topic(spec), spec, state); });
     }
 
 private:
@@ -69,6 +106,8 @@ private:
     // Declaration order is destruction order reversed: topics go before the participant, the
     // participant before the domain it lives in.
     std::shared_ptr<Domain> domain_;  // null for an adopted participant
+    ParticipantSecurity security_;    // off for an adopted participant
+    bool admitted_ = false;           // counted in domain_ (see Domain::admit)
     Entity owned_participant_;        // empty for an adopted participant
     dds_entity_t participant_ = 0;
     dds_domainid_t domain_id_ = 0;

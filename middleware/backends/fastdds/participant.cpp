@@ -20,6 +20,7 @@
 #include "backend.hpp"
 #include "host_interfaces.hpp"
 #include "i2a/core/error.hpp"
+#include "security_properties.hpp"
 #include "type_support.hpp"
 
 namespace i2a::mw::fastdds {
@@ -251,6 +252,24 @@ void apply_network(const NetworkConfig& net, std::int32_t domain_id, dds::Domain
     for (const std::string& p : peers) builtin.initialPeersList.push_back(udp_locator(p, 0));
 }
 
+// ---- security ----
+
+// The builtin plugins of Fast DDS 2.9 and the scenario's files, as participant properties.
+void apply_security(const ParticipantSecurity& security, dds::DomainParticipantQos& qos) {
+    if (!security.enabled()) return;
+    auto& props = qos.properties().properties();
+    props.emplace_back("dds.sec.auth.plugin", "builtin.PKI-DH");
+    props.emplace_back("dds.sec.access.plugin", "builtin.Access-Permissions");
+    props.emplace_back("dds.sec.crypto.plugin", "builtin.AES-GCM-GMAC");
+    for (const auto& [name, value] : security_file_properties(security)) {
+        // dds.sec.auth.identity_ca -> dds.sec.auth.builtin.PKI-DH.identity_ca, and so on.
+        const bool auth = name.rfind("dds.sec.auth.", 0) == 0;
+        const std::string prefix = auth ? "dds.sec.auth." : "dds.sec.access.";
+        const std::string plugin = auth ? "builtin.PKI-DH." : "builtin.Access-Permissions.";
+        props.emplace_back(prefix + plugin + name.substr(prefix.size()), value);
+    }
+}
+
 // ---- participant ids ----
 
 // Fast DDS numbers a process's participants 0, 1, 2, ... and never reuses a number, and the
@@ -321,7 +340,12 @@ ParticipantCore::ParticipantCore(const TransportConfig& config) : domain_id_(con
     }
     qos.name(config.participant_name);
     apply_network(config.network, config.domain_id, qos);
-    const std::string what = "participant on domain " + std::to_string(config.domain_id);
+    apply_security(config.security, qos);
+    std::string what = "participant on domain " + std::to_string(config.domain_id);
+    if (config.security.enabled()) {
+        what += " with DDS Security as '" + config.security.name + "' (certificate " + config.security.certificate +
+                ", permissions " + config.security.permissions + ")";
+    }
     if (qos.wire_protocol().participant_id >= 0) {  // the vendor XML chose one: keep it
         participant_.reset(check_created(create(factory, config.domain_id, qos), what));
         return;
@@ -383,27 +407,37 @@ namespace {
 
 class FastParticipant final : public ParticipantBackend {
 public:
-    explicit FastParticipant(std::shared_ptr<ParticipantCore> core) : core_(std::move(core)) {}
+    explicit FastParticipant(std::shared_ptr<ParticipantCore> core, ParticipantSecurity security = {})
+        : core_(std::move(core)), security_(std::move(security)) {}
 
     const char* vendor() const noexcept override { return vendor_name; }
     std::int32_t domain_id() const noexcept override { return core_->domain_id(); }
 
     std::unique_ptr<WriterBackend> create_writer(const EndpointSpec& spec, EndpointState& state) override {
-        return make_writer(core_, spec, state);
+        // Fast DDS 2.9 creates a writer or reader its permissions do not grant (its peers then
+        // refuse to match it); i2a refuses it here, as Cyclone does.
+        if (!permissions_allow(security_, core_->domain_id(), spec, true)) {
+            fail(describe("writer", spec), security_refusal(security_, spec, true));
+        }
+        return explain_refusal(security_, spec, true, [&] { return make_writer(core_, spec, state); });
     }
 
     std::unique_ptr<ReaderBackend> create_reader(const EndpointSpec& spec, EndpointState& state) override {
-        return make_reader(core_, spec, state);
+        if (!permissions_allow(security_, core_->domain_id(), spec, false)) {
+            fail(describe("reader", spec), security_refusal(security_, spec, false));
+        }
+        return explain_refusal(security_, spec, false, [&] { return make_reader(core_, spec, state); });
     }
 
 private:
     std::shared_ptr<ParticipantCore> core_;
+    ParticipantSecurity security_;
 };
 
 }  // namespace
 
 std::unique_ptr<ParticipantBackend> create_participant(const TransportConfig& config) {
-    return std::make_unique<FastParticipant>(std::make_shared<ParticipantCore>(config));
+    return std::make_unique<FastParticipant>(std::make_shared<ParticipantCore>(config), config.security);
 }
 
 std::unique_ptr<ParticipantBackend> adopt_participant(std::intptr_t native) {

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "i2a/middleware/qos.hpp"
+#include "i2a/middleware/security.hpp"
 
 namespace i2a::mw {
 
@@ -38,6 +39,9 @@ struct TransportConfig {
     std::string vendor_xml_file;
     NetworkConfig network;
     std::string participant_name = "i2a";
+    /// DDS Security for this participant (off by default); SecurityConfig::for_participant
+    /// picks one identity of the scenario's `security:` section.
+    ParticipantSecurity security;
 };
 
 inline constexpr std::int32_t max_domain_id = 232;
@@ -59,11 +63,15 @@ struct QosSet {
 struct MiddlewareConfig {
     TransportConfig transport;
     QosSet qos = QosSet::defaults();
+    /// The `security:` section: every identity of the scenario. `transport.security` stays off
+    /// until a component picks its own (`transport.security = security.for_participant(name)`).
+    SecurityConfig security;
 };
 
 /// Reads the `transport:` and `qos:` sections of a YAML file (other top-level sections are
 /// ignored; they belong to other components). Relative `vendor_xml` paths are resolved against
-/// the YAML file's folder. Validates the domain id and every QoS field against the chosen
+/// the YAML file's folder, and so are the files of the `security:` section, each of which must
+/// exist. Validates the domain id and every QoS field against the chosen
 /// vendor's capabilities.
 ///
 /// Throws i2a::ConfigError naming the file, line and key for malformed YAML, an unknown key,
@@ -78,7 +86,9 @@ void validate(const TransportConfig& transport, const QosSet& qos, const std::st
 
 /// Command-line overrides of a loaded configuration: a non-empty `vendor` replaces
 /// `transport.vendor` and `domain_id >= 0` replaces `transport.domain_id`; the result is validated
-/// again (the QoS of the file must suit the new vendor). Throws i2a::ConfigError naming `--vendor`
+/// again (the QoS of the file must suit the new vendor). With security on, a vendor other than the
+/// file's is refused: Fast DDS 2.9 and Cyclone DDS 0.10 cannot authenticate each other reliably
+/// (middleware/README.md, "Security"). Throws i2a::ConfigError naming `--vendor`
 /// (listing the compiled-in vendors) or `--domain`, and `source` (the file, or empty).
 void override_transport(MiddlewareConfig& config, const std::string& vendor, std::int32_t domain_id,
                         const std::string& source);
