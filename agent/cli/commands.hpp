@@ -21,6 +21,7 @@ struct TransportFlags {
     std::string config;
     std::string vendor;
     int domain = -1;
+    std::string identity;  ///< --identity: a participant of the file's security: section
 
     void add_to(CLI::App& cmd);
     /// The middleware configuration the flags describe. Throws i2a::ConfigError.

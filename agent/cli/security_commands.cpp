@@ -11,6 +11,7 @@
 #include "i2a/agent/security_init.hpp"
 #include "i2a/core/error.hpp"
 #include "i2a/middleware/backend_registry.hpp"
+#include "child_process.hpp"
 #include "security_bench.hpp"
 
 namespace i2a::cli {
@@ -70,7 +71,7 @@ struct SecurityBenchFlags {
     bool json = false;
 };
 
-int security_bench(const SecurityBenchFlags& f) {
+int security_bench(const SecurityBenchFlags& f, const std::string& self_exe) {
     if (f.domain + 1 > mw::max_domain_id) throw ConfigError("", 0, "--domain", "needs this domain and the next");
     // A PKI of its own, in a fresh folder that goes with the run.
     char tmpl[] = "/tmp/i2a_bench_security_XXXXXX";
@@ -87,12 +88,16 @@ int security_bench(const SecurityBenchFlags& f) {
     o.dir = dir;
     o.domain_min = o.domain_max = f.domain + 1;
     std::vector<agent::SecurityGrant> grants;
-    for (const char* name : {"ping", "pong"}) grants.push_back({name, {}, {}, bench::security_bench_topics()});
+    grants.push_back({"bench", {}, {}, bench::security_bench_topics()});
     const mw::SecurityConfig pki = agent::make_security_files(grants, o);
     bench::SecurityBenchOptions b;
+    b.self_exe = self_exe;
+    const std::string section = agent::security_yaml(pki, dir);
     for (const std::string& v : f.vendors.empty() ? mw::compiled_vendors() : f.vendors) {
         if (!mw::has_vendor(v)) throw ConfigError("", 0, "--vendor", "'" + v + "' is not compiled in");
-        b.vendors.push_back({v, pki.for_participant("ping"), pki.for_participant("pong")});
+        const std::string config = dir + "/" + v + ".yaml";
+        std::ofstream(config) << "transport: {vendor: " << v << "}\n" << section;
+        b.vendors.push_back({v, pki.for_participant("bench"), config, "bench"});
     }
     b.count = f.count;
     b.block = f.block;
@@ -121,7 +126,7 @@ void add_security_commands(CLI::App& app, CLI::App& bench, Action& action) {
     sb->add_option("--domain", bf->domain, "Domain of the unsecured pair; the secured pair uses the next one")
         ->check(CLI::Range(0, mw::max_domain_id - 1));
     sb->add_flag("--json", bf->json, "Print the result as JSON");
-    sb->callback([bf, &action] { action = [bf] { return security_bench(*bf); }; });
+    sb->callback([bf, &action] { action = [bf] { return security_bench(*bf, bench::self_executable()); }; });
 
     CLI::App* security = app.add_subcommand("security", "DDS Security for a scenario");
     security->require_subcommand(1);

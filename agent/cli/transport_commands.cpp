@@ -232,12 +232,18 @@ void TransportFlags::add_to(CLI::App& cmd) {
     cmd.add_option("--vendor", vendor, "DDS vendor: one of the compiled-in backends (overrides the file)");
     cmd.add_option("--domain", domain, "DDS domain id, 0..232 (overrides the file)")
         ->check(CLI::Range(0, mw::max_domain_id));
+    cmd.add_option("--identity", identity,
+                   "With DDS Security: this participant of the file's security: section (default: unsecured)");
 }
 
 mw::MiddlewareConfig TransportFlags::resolve() const {
     mw::MiddlewareConfig out;
     if (!config.empty()) out = mw::load_middleware_config(config);
     mw::override_transport(out, vendor, domain, config);
+    if (!identity.empty()) {
+        if (!out.security.enabled()) throw ConfigError(config, 0, "--identity", "needs --config with a security: section");
+        out.transport.security = out.security.for_participant(identity);
+    }
     return out;
 }
 

@@ -2,10 +2,10 @@
 
 #include <algorithm>
 #include <cstdio>
-#include <future>
 #include <thread>
 
 #include "i2a/core/error.hpp"
+#include "child_process.hpp"
 #include "pingpong.hpp"
 
 namespace i2a::bench {
@@ -20,7 +20,7 @@ double median_us(std::vector<std::int64_t> ns) { return summarize(std::move(ns))
 struct Path {
     mw::TransportConfig transport;
     PingPongOptions options;
-    std::future<std::uint64_t> pong;
+    std::unique_ptr<ChildProcess> pong;
     std::unique_ptr<Pinger> ping;
     std::vector<std::int64_t> rtt;
     std::vector<double> block_medians;
@@ -45,15 +45,15 @@ nlohmann::json run_security_bench(const SecurityBenchOptions& o, std::ostream* p
             p->options.ping_topic = ping_topic;
             p->options.pong_topic = pong_topic;
             p->options.idle_timeout = std::chrono::milliseconds(60000);
-            mw::TransportConfig pong_transport = p->transport;
-            pong_transport.participant_name = "i2a-bench-pong";
+            std::vector<std::string> argv{o.self_exe, "pong", "--vendor", v.vendor, "--domain",
+                                          std::to_string(p->options.domain_id), "--size",
+                                          std::to_string(o.payload_bytes), "--ping-topic", ping_topic,
+                                          "--pong-topic", pong_topic, "--quiet"};
             if (secured) {
                 p->transport.security = v.ping;
-                pong_transport.security = v.pong;
+                argv.insert(argv.end(), {"--config", v.pong_config, "--identity", v.pong_identity});
             }
-            p->pong = std::async(std::launch::async, [pong_transport, qos, opts = p->options] {
-                return i2a_pong(pong_transport, qos, opts);
-            });
+            p->pong = std::make_unique<ChildProcess>(argv);
             p->ping = make_i2a_pinger(p->transport, qos, p->options);
         }
         for (Path* p : {&off, &on}) {
@@ -75,7 +75,7 @@ nlohmann::json run_security_bench(const SecurityBenchOptions& o, std::ostream* p
         }
         for (Path* p : {&off, &on}) {
             p->ping->finish();
-            (void)p->pong.get();
+            if (!p->pong->wait(std::chrono::seconds(10))) p->pong->terminate(std::chrono::seconds(1));
             p->ping.reset();
         }
         std::vector<double> ratios;

@@ -15,11 +15,14 @@ namespace i2a::bench {
 
 struct SecurityBenchVendor {
     std::string vendor;
-    mw::ParticipantSecurity ping;  ///< the secured ping participant's identity
-    mw::ParticipantSecurity pong;  ///< the secured pong participant's identity
+    mw::ParticipantSecurity ping;  ///< the secured ping participant's identity (in this process)
+    std::string pong_config;       ///< a file with `transport.vendor` and the security: section
+    std::string pong_identity;     ///< the secured pong's participant in it
 };
 
 struct SecurityBenchOptions {
+    /// The `i2a` executable, started as both pongs (`i2a pong`, the secured one with --identity).
+    std::string self_exe;
     std::vector<SecurityBenchVendor> vendors;
     std::size_t payload_bytes = 64;
     int count = 2000;  ///< timed round trips per path, in blocks of `block` alternating off / on
@@ -32,7 +35,7 @@ struct SecurityBenchOptions {
 /// The topics the benchmark uses (the permissions must grant them to both identities).
 std::vector<std::string> security_bench_topics();
 
-/// For each vendor: both pongs (off and on) in threads of this process, both pings here, blocks
+/// For each vendor: both pongs (off and on) as processes of their own, both pings here, blocks
 /// alternating off, on, on, off, ... Returns {"rows": [{vendor, payload_bytes, off_median_us,
 /// off_p99_us, on_median_us, on_p99_us, ratio (median over block pairs of on / off block medians),
 /// ratio_of_medians}], ...}. Throws i2a::Error when a path fails.
