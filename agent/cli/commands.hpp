@@ -21,6 +21,7 @@ struct TransportFlags {
     std::string config;
     std::string vendor;
     int domain = -1;
+    std::string identity;  ///< --identity: a participant of the file's security: section
 
     void add_to(CLI::App& cmd);
     /// The middleware configuration the flags describe. Throws i2a::ConfigError.
@@ -37,6 +38,8 @@ void add_planner_commands(CLI::App& app, Action& action);
 void add_controller_commands(CLI::App& bench, Action& action);
 /// env kitchen; returns `env`, to which add_run_commands adds the scenario form.
 CLI::App* add_env_commands(CLI::App& app, Action& action);
+/// security init, bench security.
+void add_security_commands(CLI::App& app, CLI::App& bench, Action& action);
 /// run, env SCENARIO, agent.
 void add_run_commands(CLI::App& app, CLI::App& env, Action& action);
 
