@@ -2,10 +2,12 @@
 
 #include <algorithm>
 
+#include <cctype>
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
+#include <limits>
 #include <sstream>
 
 namespace i2a::yaml {
@@ -188,6 +190,9 @@ std::optional<std::chrono::nanoseconds> Node::as_duration() const {
     if (end == s.c_str() || scale == 0 || !std::isfinite(v) || v < 0) {
         fail("expected a duration such as 250ms, 2s, 100us or 'infinite', got '" + s + "'");
     }
+    // Nanoseconds in 64 bits reach 292 years; beyond, llround's result is unspecified (it wrapped
+    // to a negative duration).
+    if (v * scale >= 9.2e18) fail("duration '" + s + "' is too long (at most 292 years; or write 'infinite')");
     return std::chrono::nanoseconds(static_cast<std::int64_t>(std::llround(v * scale)));
 }
 
@@ -202,9 +207,11 @@ std::uint64_t Node::as_bytes() const {
     else if (unit == "KiB") scale = 1ull << 10;
     else if (unit == "MiB") scale = 1ull << 20;
     else if (unit == "GiB") scale = 1ull << 30;
-    if (end == s.c_str() || scale == 0 || errno == ERANGE || s[0] == '-') {
+    // Digits first: strtoull skips blanks and negates a '-', so " -5" would wrap to a huge count.
+    if (end == s.c_str() || scale == 0 || errno == ERANGE || !std::isdigit(static_cast<unsigned char>(s[0]))) {
         fail("expected a byte count such as 65536, 150KiB or 4MiB, got '" + s + "'");
     }
+    if (v > std::numeric_limits<std::uint64_t>::max() / scale) fail("byte count '" + s + "' does not fit in 64 bits");
     return v * scale;
 }
 

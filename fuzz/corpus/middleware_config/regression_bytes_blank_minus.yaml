@@ -1,0 +1,3 @@
+qos:
+  topics:
+    chat: {max_sample_bytes: " -5"}

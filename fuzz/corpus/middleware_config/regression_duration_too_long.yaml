@@ -1,0 +1,3 @@
+qos:
+  topics:
+    chat: {lifespan: 1e12s}
