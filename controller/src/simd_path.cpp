@@ -3,6 +3,11 @@
 #include <cstdlib>
 #include <string>
 
+#if defined(__x86_64__) && defined(__clang__) && __clang_major__ < 15
+#include <cpuid.h>
+#define I2A_CPUID_FALLBACK 1
+#endif
+
 #include "i2a/controller/controller.hpp"
 #include "i2a/core/error.hpp"
 #include "kernels.hpp"
@@ -29,14 +34,24 @@ const CpuFeatures& cpu_features() noexcept {
         c.avx = __builtin_cpu_supports("avx");
         c.avx2 = __builtin_cpu_supports("avx2");
         c.fma = __builtin_cpu_supports("fma");
+#ifdef I2A_CPUID_FALLBACK
+        // clang before 15 knows neither "f16c" nor "avxvnni" here: the CPUID bits (CPUID.1:ECX[29],
+        // CPUID.(7,1):EAX[4]), usable only where the AVX state is (which `avx` says).
+        unsigned eax = 0, ebx = 0, ecx = 0, edx = 0;
+        c.f16c = c.avx && __get_cpuid(1, &eax, &ebx, &ecx, &edx) && (ecx >> 29 & 1u);
+        c.avx_vnni = c.avx && __get_cpuid_count(7, 1, &eax, &ebx, &ecx, &edx) && (eax >> 4 & 1u);
+#else
         c.f16c = __builtin_cpu_supports("f16c");
+#endif
         c.avx512f = __builtin_cpu_supports("avx512f");
         c.avx512bw = __builtin_cpu_supports("avx512bw");
         c.avx512dq = __builtin_cpu_supports("avx512dq");
         c.avx512vl = __builtin_cpu_supports("avx512vl");
         c.avx512_bf16 = __builtin_cpu_supports("avx512bf16");
         c.avx512_vnni = __builtin_cpu_supports("avx512vnni");
+#ifndef I2A_CPUID_FALLBACK
         c.avx_vnni = __builtin_cpu_supports("avxvnni");
+#endif
 #endif
         return c;
     }();
