@@ -148,6 +148,9 @@ std::variant<PlannerReply, ReplyFailure> parse_reply(const std::string& body, bo
     } catch (const json::parse_error& e) {
         if (e.byte >= body.size()) return fail(FailureKind::Truncated, "reply body ends in the middle of its JSON");
         return fail(FailureKind::MalformedJson, "reply body is not JSON: " + cut(body, 120));
+    } catch (const json::exception& e) {
+        // A number beyond a double (1e999) is out_of_range, not a parse_error.
+        return fail(FailureKind::MalformedJson, std::string("reply body is not usable JSON (") + e.what() + "): " + cut(body, 120));
     }
     if (!envelope.is_object()) return fail(FailureKind::MalformedJson, "reply body is not a JSON object");
     if (envelope.contains("error") && !envelope.contains("choices")) {
