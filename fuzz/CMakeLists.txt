@@ -50,9 +50,9 @@ endforeach()
 # The program that wrote the binary seeds of corpus/ (fastdds_wire, cyclonedds_wire, safetensors,
 # replay_store).
 if(I2A_HAVE_FASTDDS)
-  add_executable(fuzz_make_seeds make_seeds.cpp)
-  target_include_directories(fuzz_make_seeds PRIVATE ${PROJECT_SOURCE_DIR}/middleware/backends/fastdds
+  add_executable(make_fuzz_seeds make_seeds.cpp)
+  target_include_directories(make_fuzz_seeds PRIVATE ${PROJECT_SOURCE_DIR}/middleware/backends/fastdds
     ${PROJECT_SOURCE_DIR}/middleware/src ${PROJECT_SOURCE_DIR}/controller/src)
-  target_link_libraries(fuzz_make_seeds PRIVATE i2a::middleware i2a::controller i2a::replay fastrtps fastcdr)
-  i2a_target_warnings(fuzz_make_seeds)
+  target_link_libraries(make_fuzz_seeds PRIVATE i2a::middleware i2a::controller i2a::replay fastrtps fastcdr)
+  i2a_target_warnings(make_fuzz_seeds)
 endif()

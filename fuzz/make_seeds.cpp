@@ -1,6 +1,6 @@
 // Writes the binary seeds of fuzz/corpus/: a sample of every wire type as the Fast DDS type support
 // serialises it (the XCDR1 bytes both vendors put on the wire), a safetensors file and a replay
-// store as the project's own writers make them. Usage: fuzz_make_seeds <fuzz/corpus folder>.
+// store as the project's own writers make them. Usage: make_fuzz_seeds <fuzz/corpus folder>.
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
@@ -156,7 +156,7 @@ void replay_seeds(const std::string& dir) {
 
 int main(int argc, char** argv) {
     if (argc != 2) {
-        std::fprintf(stderr, "usage: fuzz_make_seeds <fuzz/corpus folder>\n");
+        std::fprintf(stderr, "usage: make_fuzz_seeds <fuzz/corpus folder>\n");
         return 2;
     }
     const std::string dir = argv[1];
