@@ -42,6 +42,17 @@ Node parse(const std::string& text, const std::string& name) {
     }
 }
 
+// A mapping key as text. YAML allows any node as a key (`? [a, b]: 1`, `{[x]: 1}`, an empty
+// key); yaml-cpp throws its own exception converting those to a string, so they are refused here
+// with the file, line and path of the mapping.
+std::string key_text(const std::string& file, const YAML::Node& key, int fallback_line, const std::string& path) {
+    if (!key.IsScalar()) {
+        throw ConfigError(file, line_of(key, fallback_line), path,
+                          "a key must be a plain name, not a sequence, a mapping or empty");
+    }
+    return key.Scalar();
+}
+
 }  // namespace
 
 Node Node::load_file(const std::string& path) {
@@ -89,7 +100,7 @@ std::vector<std::pair<std::string, Node>> Node::entries() const {
     expect_map();
     std::vector<std::pair<std::string, Node>> out;
     for (const auto& kv : node_) {
-        const std::string key = kv.first.as<std::string>();
+        const std::string key = key_text(*file_, kv.first, line_, path_);
         out.emplace_back(key, Node(file_, kv.second, child_path(path_, key), line_of(kv.first, line_)));
     }
     return out;
@@ -102,7 +113,7 @@ void Node::expect_map() const {
 void Node::expect_keys(std::initializer_list<const char*> allowed) const {
     expect_map();
     for (const auto& kv : node_) {
-        const std::string key = kv.first.as<std::string>();
+        const std::string key = key_text(*file_, kv.first, line_, path_);
         bool known = false;
         for (const char* a : allowed) known = known || key == a;
         if (!known) {
@@ -122,7 +133,7 @@ void Node::expect_scenario_sections() const {
     expect_map();
     const auto& allowed = scenario_sections();
     for (const auto& kv : node_) {
-        const std::string key = kv.first.as<std::string>();
+        const std::string key = key_text(*file_, kv.first, line_, path_);
         if (std::find_if(allowed.begin(), allowed.end(), [&](const char* a) { return key == a; }) != allowed.end()) {
             continue;
         }

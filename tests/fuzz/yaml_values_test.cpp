@@ -1,3 +1,5 @@
+// A key that is not a name (a sequence or mapping as a key, which YAML allows) threw yaml-cpp's own
+// conversion exception out of the loader; it is now a ConfigError at the mapping's line and key.
 // Values that do not fit: a duration beyond 64-bit nanoseconds, a byte count beyond 64 bits and a
 // byte count with a leading blank and minus sign wrapped around instead of being refused (the
 // last two silently: `17179869185GiB` was taken as 1 GiB). Each now gets an error that names the
@@ -47,6 +49,15 @@ TEST(FuzzRegression, NegativeByteCountBehindABlankIsRefused) {
     const std::string what = error_of("qos:\n  topics:\n    chat: {max_sample_bytes: \" -5\"}\n");
     EXPECT_NE(what.find("qos.topics.chat.max_sample_bytes"), std::string::npos) << what;
     EXPECT_NE(what.find("expected a byte count"), std::string::npos) << what;
+}
+
+TEST(FuzzRegression, KeyThatIsNotANameIsAConfigError) {
+    for (const char* yaml : {"transport:\n  network: {&lo: [127.0.0.1]}\n", "transport:\n  network: {? [lo]: 1}\n",
+                             "qos:\n  topics:\n    ? {chat: 1}\n    : {depth: 2}\n", "{[transport]: 1}\n"}) {
+        const std::string what = error_of(yaml);
+        EXPECT_EQ(what.rfind("fuzz.yaml:", 0), 0u) << yaml << " -> " << what;
+        EXPECT_NE(what.find("a key must be a plain name"), std::string::npos) << yaml << " -> " << what;
+    }
 }
 
 }  // namespace
