@@ -81,7 +81,8 @@ std::vector<std::string> EnvironmentParams::get_list(const std::string& key) con
 }
 
 void EnvironmentParams::expect_keys(std::initializer_list<const char*> known) const {
-    for (const auto& [key, value] : values_) {
+    for (const auto& entry : values_) {
+        const std::string& key = entry.first;  // a structured binding cannot be captured before C++20 (clang)
         if (std::find_if(known.begin(), known.end(), [&](const char* k) { return key == k; }) != known.end()) continue;
         std::string list;
         for (const char* k : known) list += (list.empty() ? "" : ", ") + std::string(k);
