@@ -88,7 +88,7 @@ class In {
     void get_floats(std::vector<float>& v, std::size_t n, const char* what) {
         need(n * 4, what);
         v.resize(n);
-        std::memcpy(v.data(), p_ + pos_, n * 4);
+        if (n > 0) std::memcpy(v.data(), p_ + pos_, n * 4);  // an empty vector's data() may be null
         pos_ += n * 4;
     }
     std::string get_text(const char* what) {
