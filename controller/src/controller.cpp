@@ -395,7 +395,9 @@ class Pass {
                             for (int kx = 0; kx < 4; ++kx) {
                                 const int ix = 2 * ox - 1 + kx;
                                 const bool inside = iy >= 0 && iy < c.in_height && ix >= 0 && ix < c.in_width;
-                                const float* px = src + (static_cast<std::size_t>(iy) * c.in_width + ix) * ci;
+                                // The pixel's address only inside the image: outside, it is before the buffer (UBSan).
+                                const float* px =
+                                    inside ? src + (static_cast<std::size_t>(iy) * c.in_width + ix) * ci : nullptr;
                                 for (int ch = 0; ch < ci; ++ch) col[ch * 16 + ky * 4 + kx] = inside ? px[ch] : 0.0f;
                             }
                         }

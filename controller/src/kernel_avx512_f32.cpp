@@ -209,7 +209,9 @@ void softmax_mix_avx512(float* x, int groups, int classes, float unimix) {
         float* v = x + static_cast<std::size_t>(g) * classes;
         __m512 vmax = _mm512_set1_ps(-3.0e38f);
         for (int i = 0; i < classes; i += 16) {
-            vmax = _mm512_mask_max_ps(vmax, tail_mask(classes - i), vmax, _mm512_loadu_ps(v + i));
+            // A masked load: the unmasked one read up to 60 bytes past the last group (ASan).
+            const __mmask16 k = tail_mask(classes - i);
+            vmax = _mm512_mask_max_ps(vmax, k, vmax, _mm512_maskz_loadu_ps(k, v + i));
         }
         const __m512 m = _mm512_set1_ps(_mm512_reduce_max_ps(vmax));
         __m512 sum = _mm512_setzero_ps();
