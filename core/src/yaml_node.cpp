@@ -2,10 +2,12 @@
 
 #include <algorithm>
 
+#include <cctype>
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
+#include <limits>
 #include <sstream>
 
 namespace i2a::yaml {
@@ -38,6 +40,17 @@ Node parse(const std::string& text, const std::string& name) {
     } catch (const YAML::Exception& e) {
         throw ConfigError(name, e.mark.line >= 0 ? e.mark.line + 1 : 0, "", "malformed YAML: " + e.msg);
     }
+}
+
+// A mapping key as text. YAML allows any node as a key (`? [a, b]: 1`, `{[x]: 1}`, an empty
+// key); yaml-cpp throws its own exception converting those to a string, so they are refused here
+// with the file, line and path of the mapping.
+std::string key_text(const std::string& file, const YAML::Node& key, int fallback_line, const std::string& path) {
+    if (!key.IsScalar()) {
+        throw ConfigError(file, line_of(key, fallback_line), path,
+                          "a key must be a plain name, not a sequence, a mapping or empty");
+    }
+    return key.Scalar();
 }
 
 }  // namespace
@@ -87,7 +100,7 @@ std::vector<std::pair<std::string, Node>> Node::entries() const {
     expect_map();
     std::vector<std::pair<std::string, Node>> out;
     for (const auto& kv : node_) {
-        const std::string key = kv.first.as<std::string>();
+        const std::string key = key_text(*file_, kv.first, line_, path_);
         out.emplace_back(key, Node(file_, kv.second, child_path(path_, key), line_of(kv.first, line_)));
     }
     return out;
@@ -100,7 +113,7 @@ void Node::expect_map() const {
 void Node::expect_keys(std::initializer_list<const char*> allowed) const {
     expect_map();
     for (const auto& kv : node_) {
-        const std::string key = kv.first.as<std::string>();
+        const std::string key = key_text(*file_, kv.first, line_, path_);
         bool known = false;
         for (const char* a : allowed) known = known || key == a;
         if (!known) {
@@ -120,7 +133,7 @@ void Node::expect_scenario_sections() const {
     expect_map();
     const auto& allowed = scenario_sections();
     for (const auto& kv : node_) {
-        const std::string key = kv.first.as<std::string>();
+        const std::string key = key_text(*file_, kv.first, line_, path_);
         if (std::find_if(allowed.begin(), allowed.end(), [&](const char* a) { return key == a; }) != allowed.end()) {
             continue;
         }
@@ -188,6 +201,9 @@ std::optional<std::chrono::nanoseconds> Node::as_duration() const {
     if (end == s.c_str() || scale == 0 || !std::isfinite(v) || v < 0) {
         fail("expected a duration such as 250ms, 2s, 100us or 'infinite', got '" + s + "'");
     }
+    // Nanoseconds in 64 bits reach 292 years; beyond, llround's result is unspecified (it wrapped
+    // to a negative duration).
+    if (v * scale >= 9.2e18) fail("duration '" + s + "' is too long (at most 292 years; or write 'infinite')");
     return std::chrono::nanoseconds(static_cast<std::int64_t>(std::llround(v * scale)));
 }
 
@@ -202,9 +218,11 @@ std::uint64_t Node::as_bytes() const {
     else if (unit == "KiB") scale = 1ull << 10;
     else if (unit == "MiB") scale = 1ull << 20;
     else if (unit == "GiB") scale = 1ull << 30;
-    if (end == s.c_str() || scale == 0 || errno == ERANGE || s[0] == '-') {
+    // Digits first: strtoull skips blanks and negates a '-', so " -5" would wrap to a huge count.
+    if (end == s.c_str() || scale == 0 || errno == ERANGE || !std::isdigit(static_cast<unsigned char>(s[0]))) {
         fail("expected a byte count such as 65536, 150KiB or 4MiB, got '" + s + "'");
     }
+    if (v > std::numeric_limits<std::uint64_t>::max() / scale) fail("byte count '" + s + "' does not fit in 64 bits");
     return v * scale;
 }
 
