@@ -16,6 +16,7 @@ add_library(i2a_planner
   src/context_text.cpp
   src/engine.cpp
   src/engine_chat.cpp
+  src/fallback_planner.cpp
   src/metrics_json.cpp
   src/planner.cpp
   src/prompts.cpp)

@@ -6,7 +6,7 @@
 //   agents:
 //     - id: chef_0
 //       planner:
-//         kind: openai                  # openai | scripted | human | replay
+//         kind: openai                  # openai | scripted | human | replay | fallback
 //         task: "Cook and deliver onion soups."   # optional task specification, any kind
 //         instruction_mode: on_stop     # on_stop | fixed_cadence | proactive, or a mapping:
 //                                       #   {kind: fixed_cadence, every: 16}
@@ -41,6 +41,11 @@
 //         file: instructions.yaml
 //         # kind: human
 //         show_observations: true
+//         # kind: fallback
+//         chain: [{kind: openai, ...}, {kind: replay, file: f.yaml}]   # in order of preference
+//         failures: 3                   # failed calls in a row that move to the next planner
+//         latency_budget: 10s           # a call running longer is abandoned and the next takes over (0s: none)
+//         retry_primary: 30s            # how often the first planner is probed while another is in use
 //     planning: online                  # agents[i].planning (or run.planning): online | offline
 //   chat:
 //     mode: decentralised               # off | decentralised | centralised
@@ -323,13 +328,47 @@ auto load_referenced(const yaml::Node& key, const char* what, Loader loader) {
     }
 }
 
+PlannerConfig parse_planner(const yaml::Node& p, const std::string& agent_id);
+
+// kind fallback: the chain and when it moves on. Members inherit the fallback's task and limits
+// unless they set their own; the fallback alone issues instructions and spends the budget.
+void parse_fallback(const yaml::Node& p, PlannerConfig& cfg) {
+    const yaml::Node chain = p["chain"];
+    if (!chain.defined()) chain.fail("missing: the list of planners to try, in order of preference");
+    for (const yaml::Node& e : chain.elements()) {
+        e.expect_map();
+        const yaml::Node kind = e["kind"];
+        if (kind.defined() && kind.is_scalar() && (kind.as_string() == "fallback" || kind.as_string() == "environment")) {
+            kind.fail("a fallback chain holds openai, scripted, replay or human planners, not '" + kind.as_string() +
+                      "'");
+        }
+        for (const char* key : {"instruction_mode", "budget"}) {
+            if (e.has(key)) e[key].fail("set it on the fallback planner, which issues the instructions");
+        }
+        PlannerConfig member = parse_planner(e, cfg.agent_id);
+        if (!e.has("task")) member.task = cfg.task;
+        if (!e.has("limits")) member.limits = cfg.limits;
+        member.mode = cfg.mode;
+        cfg.chain.push_back(std::move(member));
+    }
+    if (cfg.chain.empty()) chain.fail("needs at least one planner");
+    if (p.has("failures")) cfg.fallback.failures = static_cast<int>(p["failures"].as_int(1, 1000));
+    if (p.has("latency_budget")) {
+        const auto d = p["latency_budget"].as_duration();
+        if (!d) p["latency_budget"].fail("must be a finite duration (0s for none)");
+        cfg.fallback.latency_budget = std::chrono::duration_cast<std::chrono::milliseconds>(*d);
+    }
+    if (p.has("retry_primary")) cfg.fallback.retry_primary = as_millis(p["retry_primary"], false);
+}
+
 PlannerConfig parse_planner(const yaml::Node& p, const std::string& agent_id) {
     PlannerConfig cfg;
     cfg.agent_id = agent_id;
     cfg.source_file = p.file();
     if (!p.defined()) p.fail("missing: this agent has no planner");
     p.expect_map();
-    cfg.kind = static_cast<PlannerKind>(p["kind"].as_choice({"openai", "scripted", "human", "replay", "environment"}));
+    cfg.kind = static_cast<PlannerKind>(
+        p["kind"].as_choice({"openai", "scripted", "human", "replay", "environment", "fallback"}));
 #define I2A_PLANNER_COMMON_KEYS "kind", "task", "instruction_mode", "limits", "budget"
     switch (cfg.kind) {
         case PlannerKind::OpenAi:
@@ -358,6 +397,9 @@ PlannerConfig parse_planner(const yaml::Node& p, const std::string& agent_id) {
             p.expect_keys({I2A_PLANNER_COMMON_KEYS, "show_observations"});
             if (p.has("show_observations")) cfg.human.show_observations = p["show_observations"].as_bool();
             break;
+        case PlannerKind::Fallback:
+            p.expect_keys({I2A_PLANNER_COMMON_KEYS, "chain", "failures", "latency_budget", "retry_primary"});
+            break;
         case PlannerKind::Environment:
             p.expect_keys({I2A_PLANNER_COMMON_KEYS, "params"});
             if (p.has("params")) {
@@ -374,7 +416,10 @@ PlannerConfig parse_planner(const yaml::Node& p, const std::string& agent_id) {
     }
     if (p.has("instruction_mode")) cfg.mode = parse_mode(p["instruction_mode"]);
     if (p.has("limits")) cfg.limits = parse_limits(p["limits"]);
-    cfg.budget = p.has("budget") ? parse_budget(p["budget"], cfg.kind) : AdvanceBudget::defaults_for(cfg.kind);
+    if (cfg.kind == PlannerKind::Fallback) parse_fallback(p, cfg);
+    // A chain spends what its first (preferred) planner would.
+    const PlannerKind budget_kind = cfg.kind == PlannerKind::Fallback ? cfg.chain.front().kind : cfg.kind;
+    cfg.budget = p.has("budget") ? parse_budget(p["budget"], budget_kind) : AdvanceBudget::defaults_for(budget_kind);
     return cfg;
 }
 

@@ -114,6 +114,7 @@ void PlannerEngine::Impl::count_exception(const char* call, const std::string& w
 void PlannerEngine::Impl::log_failures(std::uint64_t before) const {
     if (!options.log) return;
     try {
+        for (const std::string& event : planner->take_events()) log("planner: " + event);
         const std::uint64_t after = planner->metrics().total_failures();
         if (after > before) {
             log("planner failure (" + std::to_string(after - before) + " this call, " + std::to_string(after) +

@@ -55,7 +55,13 @@ std::string metrics_json(const GatewayMetrics& m) {
           {"bad_frames", p.bad_frames},
           {"prompt_tokens", p.prompt_tokens},
           {"completion_tokens", p.completion_tokens},
-          {"failures", failures}}},
+          {"failures", failures},
+          {"fallback",
+           {{"switches", p.fallback_switches},
+            {"returns", p.fallback_returns},
+            {"probes", p.fallback_probes},
+            {"over_budget", p.fallback_over_budget},
+            {"active", p.fallback_active}}}}},
     };
     return j.dump();
 }
@@ -79,6 +85,10 @@ std::string metrics_summary(const GatewayMetrics& m) {
     if (!failures.empty()) out += "; planner failures: " + failures;
     if (m.planner_exceptions > 0) out += "; exceptions " + std::to_string(m.planner_exceptions);
     if (m.publish_failures > 0) out += "; refused instruction writes " + std::to_string(m.publish_failures);
+    if (m.planner.fallback_switches > 0) {
+        out += "; fallback switches " + std::to_string(m.planner.fallback_switches) + ", returns " +
+               std::to_string(m.planner.fallback_returns) + ", in use #" + std::to_string(m.planner.fallback_active);
+    }
     if (!m.budget_exhausted_by.empty()) out += "; advance budget spent (" + m.budget_exhausted_by + ")";
     return out;
 }

@@ -50,6 +50,7 @@ const char* to_string(PlannerKind kind) noexcept {
         case PlannerKind::Human: return "human";
         case PlannerKind::Replay: return "replay";
         case PlannerKind::Environment: return "environment";
+        case PlannerKind::Fallback: return "fallback";
     }
     return "unknown";
 }

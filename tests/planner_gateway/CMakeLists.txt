@@ -67,3 +67,8 @@ i2a_add_test(test_planner_images LABEL unit
   SOURCES test_images.cpp
   LIBRARIES i2a::planner_openai)
 target_include_directories(test_planner_images PRIVATE ${PROJECT_SOURCE_DIR}/planner_gateway/src)
+
+# The fallback chain's switching logic over fakes, and its YAML.
+i2a_add_test(test_planner_fallback LABEL unit
+  SOURCES test_fallback.cpp
+  LIBRARIES i2a::planner)

@@ -169,7 +169,7 @@ TEST(PlannerConfig, EveryErrorNamesFileLineAndKey) {
         {"missing agent", "agents:\n  - id: a\n    planner: {kind: human}\n", "b", "no agent 'b' (agents: a)"},
         {"missing planner", "agents:\n  - id: a\n    controller: {}\n", "a", "'agents[0].planner': missing"},
         {"bad kind", "agents:\n  - id: a\n    planner: {kind: gpt}\n", "a",
-         "'agents[0].planner.kind': unknown value 'gpt' (expected one of: openai, scripted, human, replay, environment)"},
+         "'agents[0].planner.kind': unknown value 'gpt' (expected one of: openai, scripted, human, replay, environment, fallback)"},
         {"missing model", "agents:\n  - id: a\n    planner: {kind: openai}\n", "a", "'agents[0].planner.model': missing"},
         {"bad url", "agents:\n  - id: a\n    planner: {kind: openai, model: m, base_url: localhost:8000}\n", "a",
          "'agents[0].planner.base_url': must start with http://"},

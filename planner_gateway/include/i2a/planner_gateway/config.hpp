@@ -19,9 +19,10 @@ enum class PlannerKind : std::uint8_t {
     Human,
     Replay,
     Environment,  ///< the environment's own scripted planner, made by the agent runtime (which knows it)
+    Fallback,     ///< a chain of planners: the first that works is used (PlannerConfig::chain)
 };
 
-/// "openai", "scripted", "human", "replay" or "environment".
+/// "openai", "scripted", "human", "replay", "environment" or "fallback".
 const char* to_string(PlannerKind kind) noexcept;
 
 /// When instructions are issued (paper, appendix A, "Instruction modes").
@@ -175,6 +176,21 @@ struct ReplayConfig {
     bool loop = false;             ///< start again after the last entry
 };
 
+/// A `fallback` planner: the planners of `PlannerConfig::chain` in order of preference. The one in
+/// use is replaced by the next after `failures` failed calls in a row, or at once by a call that
+/// runs past `latency_budget`; the first is tried again every `retry_primary` while another is in use.
+struct FallbackConfig {
+    /// Failed calls in a row (a call that counted a failure and got no accepted reply, or threw)
+    /// that move the chain to its next planner.
+    int failures = 3;
+    /// A call still running after this long is abandoned (it finishes on its own worker, its result
+    /// is dropped) and the chain moves on at once. 0 = no bound: calls run on the caller's thread.
+    std::chrono::milliseconds latency_budget{10000};
+    /// While a later planner is in use, an advance is sent to the first planner at most this often;
+    /// when it succeeds (within the latency budget) the chain goes back to it.
+    std::chrono::milliseconds retry_primary{30000};
+};
+
 struct HumanConfig {
     bool show_observations = true;  ///< print the step and text state when they change
 };
@@ -194,6 +210,9 @@ struct PlannerConfig {
     HumanConfig human;
     /// kind environment: the `params` mapping, handed to the environment's planner factory.
     std::map<std::string, std::string> environment_params;
+    /// kind fallback: the chain's planners, in order of preference (none is itself a fallback).
+    std::vector<PlannerConfig> chain;
+    FallbackConfig fallback;
     std::string source_file;  ///< the scenario it came from (relative paths were resolved against it)
 };
 

@@ -121,6 +121,12 @@ struct PlannerMetrics {
     std::uint64_t prompt_tokens = 0;      ///< `usage.prompt_tokens` summed over accepted replies
     std::uint64_t completion_tokens = 0;  ///< `usage.completion_tokens` summed over accepted replies
     std::array<std::uint64_t, failure_kind_count> failures{};  ///< indexed by FailureKind
+    // A `fallback` planner (the counters above are summed over its chain):
+    std::uint64_t fallback_switches = 0;   ///< moves to the next planner of the chain
+    std::uint64_t fallback_returns = 0;    ///< moves back to the first planner after a successful probe
+    std::uint64_t fallback_probes = 0;     ///< advances sent to the first planner while another was in use
+    std::uint64_t fallback_over_budget = 0;  ///< calls abandoned after the latency budget
+    std::uint64_t fallback_active = 0;     ///< index in the chain of the planner in use
 
     std::uint64_t failure(FailureKind kind) const noexcept { return failures[static_cast<std::size_t>(kind)]; }
     std::uint64_t total_failures() const noexcept;
@@ -149,7 +155,7 @@ public:
     Planner(const Planner&) = delete;
     Planner& operator=(const Planner&) = delete;
 
-    /// "openai", "scripted", "human" or "replay".
+    /// "openai", "scripted", "human", "replay" or "fallback".
     virtual std::string_view kind() const noexcept = 0;
     /// Background reasoning on the latest context: updates memory, plan and draft.
     virtual AdvanceResult advance(const PlannerContext& context) = 0;
@@ -162,6 +168,9 @@ public:
     /// One line describing the most recent counted failure ("timeout: no reply from ..."), empty
     /// when there was none. Never contains the API key.
     virtual std::string last_failure() const { return {}; }
+    /// Notable changes since the previous call (a fallback chain's switches), one line each, for
+    /// the engine's log; called after each advance and emit. Never contains the API key.
+    virtual std::vector<std::string> take_events() { return {}; }
 };
 
 }  // namespace i2a::planner
