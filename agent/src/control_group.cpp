@@ -22,8 +22,14 @@ namespace {
 using Clock = std::chrono::steady_clock;
 
 // Whether `o` is newer than what `c` handled (the environment may publish a step again).
+// A step below the last one of the same episode cannot be a late sample of the same writer (DDS
+// keeps a writer's samples in order): it is an environment started again, whose run begins anew.
+bool restarted(const Member::Control& c, const msg::Observation& o) {
+    return c.seen_any && o.episode == c.episode && o.step < c.step;
+}
+
 bool is_new(const Member::Control& c, const msg::Observation& o) {
-    return !c.seen_any || o.episode != c.episode || o.step > c.step;
+    return !c.seen_any || o.episode != c.episode || o.step > c.step || restarted(c, o);
 }
 
 }  // namespace
@@ -212,7 +218,7 @@ bool ControlGroup::prepare(std::size_t i) {
     Member::Control& c = m.control;
     if (c.fresh) {
         const msg::Observation& o = c.obs;
-        if (!c.seen_any || o.episode != c.episode) {
+        if (!c.seen_any || o.episode != c.episode || restarted(c, o)) {
             if (c.seen_any) {
                 if (learned_) {
                     controller_->reset(i);

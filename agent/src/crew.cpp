@@ -56,6 +56,12 @@ void build_member(Member& m) {
     }
     m.dds.heartbeat.agent_id = cfg.id;
     m.dds.heartbeat.counters = {{"steps", 0}, {"instructions", 0}, {"stop_events", 0}};
+    // With the gateway in this process, its planner's health goes out with the heartbeat too.
+    if (m.gateway) {
+        for (const char* name : {"planner_failures", "planner_fallback_switches", "planner_fallback_active"}) {
+            m.dds.heartbeat.counters.push_back({name, 0});
+        }
+    }
     m.counters.id = cfg.id;
 }
 
@@ -214,6 +220,16 @@ void Crew::send_heartbeat(Member& m, msg::AgentState state) {
         h.counters[0].value = static_cast<std::int64_t>(m.counters.steps);
         h.counters[1].value = static_cast<std::int64_t>(m.counters.instructions);
         h.counters[2].value = static_cast<std::int64_t>(m.counters.stop_events);
+    }
+    if (m.gateway) {
+        try {
+            const planner::PlannerMetrics p = m.gateway->metrics().planner;
+            h.counters[3].value = static_cast<std::int64_t>(p.total_failures());
+            h.counters[4].value = static_cast<std::int64_t>(p.fallback_switches);
+            h.counters[5].value = static_cast<std::int64_t>(p.fallback_active);
+        } catch (...) {
+            // A planner whose metrics throw keeps the last values; the heartbeat still goes out.
+        }
     }
     if (!m.status->write(h)) {
         std::lock_guard<std::mutex> lock(m.metrics_mutex);

@@ -1,6 +1,7 @@
 #include <nlohmann/json.hpp>
 
 #include "i2a/agent/run.hpp"
+#include "i2a/planner_gateway/metrics.hpp"
 
 namespace i2a::agent {
 
@@ -50,6 +51,7 @@ std::string report_json(const RunReport& r) {
             j["chat_deferred"] = p.chat_deferred;
             j["instructions_issued"] = p.instructions_issued;
             j["planner_failures"] = p.planner.total_failures();
+            j["gateway"] = nlohmann::json::parse(planner::metrics_json(p));  // every counter, failures by kind
         } else {
             j["planner_latency_ms"] = {{"mean", nullptr}, {"p95", nullptr}, {"count", 0}};
             j["chat_sent"] = nullptr;

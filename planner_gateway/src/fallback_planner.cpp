@@ -23,7 +23,7 @@ namespace {
 
 // Runs one job at a time on its own thread; a job still running refuses the next.
 class CallWorker {
-public:
+  public:
     CallWorker() : thread_([this] { run(); }) {}
     ~CallWorker() {
         {
@@ -45,7 +45,7 @@ public:
         return true;
     }
 
-private:
+  private:
     void run() {
         std::unique_lock<std::mutex> lock(mutex_);
         for (;;) {
@@ -112,8 +112,7 @@ struct FallbackPlanner::Member {
     std::string name() const { return "#" + std::to_string(index) + " (" + std::string(planner->kind()) + ")"; }
 };
 
-FallbackPlanner::FallbackPlanner(FallbackConfig config, std::vector<std::unique_ptr<Planner>> chain)
-    : config_(config) {
+FallbackPlanner::FallbackPlanner(FallbackConfig config, std::vector<std::unique_ptr<Planner>> chain) : config_(config) {
     if (chain.empty()) throw ConfigError("", 0, "planner.chain", "a fallback chain needs at least one planner");
     if (config_.failures < 1) throw ConfigError("", 0, "planner.failures", "must be at least 1");
     for (std::size_t i = 0; i < chain.size(); ++i) {
@@ -205,8 +204,12 @@ bool FallbackPlanner::record(std::size_t index, Outcome outcome, const char* wha
             last_failure_ = name + " " + what + " ran past latency_budget " +
                             std::to_string(config_.latency_budget.count()) + " ms (abandoned)";
             break;
-        case Outcome::Busy: last_failure_ = name + " " + what + ": its previous call is still running"; break;
-        default: last_failure_ = name + " " + what + " failed" + (why.empty() ? std::string() : ": " + why); break;
+        case Outcome::Busy:
+            last_failure_ = name + " " + what + ": its previous call is still running";
+            break;
+        default:
+            last_failure_ = name + " " + what + " failed" + (why.empty() ? std::string() : ": " + why);
+            break;
     }
     if (index != active_) return false;  // the chain has moved on meanwhile
     ++consecutive_failures_;
@@ -219,8 +222,8 @@ bool FallbackPlanner::record(std::size_t index, Outcome outcome, const char* wha
         now ? "a call over the latency budget" : std::to_string(consecutive_failures_) + " failed calls in a row";
     consecutive_failures_ = 0;
     next_probe_ = Clock::now() + config_.retry_primary;
-    note("fallback: " + name + " replaced by " + chain_[active_]->name() + " after " + reason + " (" +
-         last_failure_ + ")");
+    note("fallback: " + name + " replaced by " + chain_[active_]->name() + " after " + reason + " (" + last_failure_ +
+         ")");
     return true;
 }
 

@@ -11,6 +11,7 @@
 #include <tuple>
 #include <vector>
 
+#include "i2a_test/cli_checks.hpp"
 #include "i2a_test/cli_process.hpp"
 #include "test_support.hpp"
 
@@ -20,34 +21,11 @@ namespace {
 using test_support::CliProcess;
 using Json = nlohmann::json;
 
-/// A process that has not ended within `timeout` fails the test (and is killed by its destructor).
-int exit_code(CliProcess& p, const std::string& name, std::chrono::milliseconds timeout = 120s) {
-    const std::optional<int> code = p.wait(timeout);
-    EXPECT_TRUE(code.has_value()) << name << " did not end\n" << p.describe(name);
-    return code.value_or(-1);
-}
-
-/// The JSON report a process printed on stdout (the whole of stdout must be that one object).
-Json report(CliProcess& p, const std::string& name) {
-    try {
-        return Json::parse(p.out());
-    } catch (const Json::exception& e) {
-        ADD_FAILURE() << name << ": stdout is not one JSON object: " << e.what() << "\n" << p.out() << p.describe(name);
-        return Json::object();
-    }
-}
+using test_support::exit_code;
+using test_support::report;
+using test_support::progress_steps;
 
 bool is_number(const Json& j, const char* key) { return j.contains(key) && j.at(key).is_number(); }
-
-/// The highest step count the environment's progress lines ("..., steps 37 (horizon 600), ...") name.
-std::uint64_t progress_steps(const std::string& log) {
-    static const std::regex steps(R"(, steps ([0-9]+))");
-    std::uint64_t most = 0;
-    for (std::sregex_iterator it(log.begin(), log.end(), steps), end; it != end; ++it) {
-        most = std::max<std::uint64_t>(most, std::stoull((*it)[1].str()));
-    }
-    return most;
-}
 
 const std::string cli = I2A_CLI;
 

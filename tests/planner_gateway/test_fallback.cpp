@@ -20,7 +20,7 @@ using testing::context;
 // A planner whose next calls succeed (an accepted reply), fail (a counted failure), or hang until
 // released; it answers emits with its name.
 class Fake final : public Planner {
-public:
+  public:
     explicit Fake(std::string name) : name_(std::move(name)) {}
     enum class Mode { Ok, Fail, Hang, Throw };
     void set(Mode m) {
@@ -51,14 +51,19 @@ public:
     std::string last_failure() const override { return name_ + " failed"; }
     std::atomic<int> advances{0};
 
-private:
+  private:
     bool run() {
         std::unique_lock<std::mutex> lock(mutex_);
         ++metrics_.requests;
         switch (mode_) {
-            case Mode::Ok: ++metrics_.replies_ok; return true;
-            case Mode::Fail: ++metrics_.failures[static_cast<std::size_t>(FailureKind::Http5xx)]; return false;
-            case Mode::Throw: throw std::runtime_error("boom");
+            case Mode::Ok:
+                ++metrics_.replies_ok;
+                return true;
+            case Mode::Fail:
+                ++metrics_.failures[static_cast<std::size_t>(FailureKind::Http5xx)];
+                return false;
+            case Mode::Throw:
+                throw std::runtime_error("boom");
             case Mode::Hang:
                 cv_.wait(lock, [this] { return released_; });
                 ++metrics_.replies_ok;
@@ -176,7 +181,8 @@ TEST(FallbackPlanner, ProbesTheFirstAndGoesBackWhenItAnswers) {
     EXPECT_GE(m.fallback_probes, 2u);
     EXPECT_EQ(emitted(*c.planner), "A");
     bool logged = false;
-    for (const auto& e : c.planner->take_events()) logged |= e.find("answered a probe; back to it") != std::string::npos;
+    for (const auto& e : c.planner->take_events())
+        logged |= e.find("answered a probe; back to it") != std::string::npos;
     EXPECT_TRUE(logged);
 }
 
@@ -264,7 +270,8 @@ TEST(FallbackConfig, ReadsTheChainAndItsKeys) {
     EXPECT_EQ(p.budget.min_period, 2s);
     EXPECT_EQ(p.budget.max_requests, 1000u);
 
-    const GatewayConfig d = parse(dir, "agents:\n  - id: a\n    planner: {kind: fallback, chain: [{kind: replay, file: r.yaml}]}\n");
+    const GatewayConfig d =
+        parse(dir, "agents:\n  - id: a\n    planner: {kind: fallback, chain: [{kind: replay, file: r.yaml}]}\n");
     EXPECT_EQ(d.planner.fallback.failures, 3);
     EXPECT_EQ(d.planner.fallback.latency_budget, 10s);
     EXPECT_EQ(d.planner.fallback.retry_primary, 30s);
@@ -280,8 +287,10 @@ TEST(FallbackConfig, ErrorsNameFileLineAndKey) {
     };
     const Case cases[] = {
         {"agents:\n  - id: a\n    planner: {kind: fallback}\n", ":3: 'agents[0].planner.chain': missing"},
-        {"agents:\n  - id: a\n    planner: {kind: fallback, chain: []}\n", "'agents[0].planner.chain': needs at least one"},
-        {"agents:\n  - id: a\n    planner:\n      kind: fallback\n      chain:\n        - {kind: replay, file: r.yaml}\n"
+        {"agents:\n  - id: a\n    planner: {kind: fallback, chain: []}\n",
+         "'agents[0].planner.chain': needs at least one"},
+        {"agents:\n  - id: a\n    planner:\n      kind: fallback\n      chain:\n        - {kind: replay, file: "
+         "r.yaml}\n"
          "        - {kind: fallback, chain: []}\n",
          ":7: 'agents[0].planner.chain[1].kind': a fallback chain holds"},
         {"agents:\n  - id: a\n    planner:\n      kind: fallback\n      chain:\n        - {kind: replay, file: r.yaml, "
@@ -291,9 +300,11 @@ TEST(FallbackConfig, ErrorsNameFileLineAndKey) {
          "'agents[0].planner.chain[0].model': missing"},
         {"agents:\n  - id: a\n    planner:\n      kind: fallback\n      failures: 0\n      chain: [{kind: human}]\n",
          ":5: 'agents[0].planner.failures'"},
-        {"agents:\n  - id: a\n    planner:\n      kind: fallback\n      latency_budget: soon\n      chain: [{kind: human}]\n",
+        {"agents:\n  - id: a\n    planner:\n      kind: fallback\n      latency_budget: soon\n      chain: [{kind: "
+         "human}]\n",
          ":5: 'agents[0].planner.latency_budget'"},
-        {"agents:\n  - id: a\n    planner:\n      kind: fallback\n      retry_primary: 0s\n      chain: [{kind: human}]\n",
+        {"agents:\n  - id: a\n    planner:\n      kind: fallback\n      retry_primary: 0s\n      chain: [{kind: "
+         "human}]\n",
          ":5: 'agents[0].planner.retry_primary': must be at least 1ms"},
         {"agents:\n  - id: a\n    planner:\n      kind: fallback\n      retries: 2\n      chain: [{kind: human}]\n",
          ":5: 'agents[0].planner.retries': unknown key"},

@@ -19,7 +19,7 @@
 namespace i2a::planner {
 
 class FallbackPlanner final : public Planner {
-public:
+  public:
     using Clock = std::chrono::steady_clock;
 
     /// `chain` holds at least one planner (throws i2a::ConfigError otherwise), in order of
@@ -44,7 +44,7 @@ public:
     /// Index in the chain of the planner in use.
     std::size_t active() const;
 
-private:
+  private:
     struct Member;
     enum class Outcome { Ok, Neutral, Failed, OverBudget, Busy };
     template <class R, class F>
