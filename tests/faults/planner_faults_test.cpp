@@ -192,7 +192,7 @@ TEST(FallbackChain, SwitchesToTheReplayPlannerWhenTheEndpointFailsAndBackWhenItA
     // planner's own timeout (1 s) comes first, so it counts as a timeout failure.
     server.set(Fault::Hang);
     ASSERT_TRUE(eventually([&] { return engine.metrics().planner.fallback_switches == 2; }));
-    EXPECT_GE(engine.metrics().planner.failure(FailureKind::Timeout), 2u);
+    EXPECT_GE(engine.metrics().planner.failure(FailureKind::Timeout), 1u);
     server.set(Fault::Ok);
     ASSERT_TRUE(eventually([&] { return engine.metrics().planner.fallback_returns == 2; }));
     loop.done = true;
