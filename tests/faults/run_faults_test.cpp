@@ -198,7 +198,10 @@ TEST(KilledProcess, AnEnvironmentKilledMidEpisodeLeavesTheAgentsWaitingAndItsRes
     EXPECT_EQ(exit_code(a1, "a1"), 0) << a1.describe("a1");
     const Json e = report(env, "env (second)");
     EXPECT_EQ(e.at("env").at("steps").get<std::uint64_t>(), horizon) << e.dump(2);
-    EXPECT_EQ(e.at("env").at("missed_steps"), Json::array({0, 0})) << e.dump(2);
+    // The first step of the new run may pass its deadline while the agents' readers match the new
+    // environment's writer (seen on Fast DDS: one step each); after that every step is acted on
+    // (without the restart fix the agents ignored it until the old step, hundreds of steps).
+    for (int i = 0; i < 2; ++i) EXPECT_LE(e.at("env").at("missed_steps").at(i).get<std::uint64_t>(), 2u) << e.dump(2);
     const Json r0 = report(a0, "a0");
     EXPECT_GE(r0.at("agents").at(0).at("episodes").get<std::uint64_t>(), 2u) << r0.dump(2);
 }
