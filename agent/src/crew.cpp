@@ -57,7 +57,15 @@ void build_member(Member& m) {
     m.dds.heartbeat.agent_id = cfg.id;
     m.dds.heartbeat.counters = {{"steps", 0}, {"instructions", 0}, {"stop_events", 0}};
     // What the actuation guard did to this agent's own actions (the environment counts its own).
-    if (cfg.guard.enabled) m.dds.heartbeat.counters.insert(m.dds.heartbeat.counters.end(), {{"guard_clamped", 0}, {"guard_rejected", 0}});
+    if (cfg.guard.enabled) {
+        for (const char* name : {"guard_clamped", "guard_rejected"}) m.dds.heartbeat.counters.push_back({name, 0});
+    }
+    // With the gateway in this process, its planner's health goes out with the heartbeat too.
+    if (m.gateway) {
+        for (const char* name : {"planner_failures", "planner_fallback_switches", "planner_fallback_active"}) {
+            m.dds.heartbeat.counters.push_back({name, 0});
+        }
+    }
     m.counters.id = cfg.id;
 }
 
@@ -206,6 +214,17 @@ void Crew::take_instruction(Member& m) {
     }
 }
 
+namespace {
+
+// Sets the heartbeat counter of that name, when the heartbeat carries it.
+void set_counter(msg::AgentStatus& h, std::string_view name, std::uint64_t value) {
+    for (auto& c : h.counters) {
+        if (c.name == name) c.value = static_cast<std::int64_t>(value);
+    }
+}
+
+}  // namespace
+
 void Crew::send_heartbeat(Member& m, msg::AgentState state) {
     msg::AgentStatus& h = m.dds.heartbeat;
     h.state = state;
@@ -220,9 +239,17 @@ void Crew::send_heartbeat(Member& m, msg::AgentState state) {
         h.counters[0].value = static_cast<std::int64_t>(m.counters.steps);
         h.counters[1].value = static_cast<std::int64_t>(m.counters.instructions);
         h.counters[2].value = static_cast<std::int64_t>(m.counters.stop_events);
-        if (h.counters.size() == 5) {
-            h.counters[3].value = static_cast<std::int64_t>(m.counters.guard.clamped);
-            h.counters[4].value = static_cast<std::int64_t>(m.counters.guard.rejected);
+        set_counter(h, "guard_clamped", m.counters.guard.clamped);
+        set_counter(h, "guard_rejected", m.counters.guard.rejected);
+    }
+    if (m.gateway) {
+        try {
+            const planner::PlannerMetrics p = m.gateway->metrics().planner;
+            set_counter(h, "planner_failures", p.total_failures());
+            set_counter(h, "planner_fallback_switches", p.fallback_switches);
+            set_counter(h, "planner_fallback_active", p.fallback_active);
+        } catch (...) {
+            // A planner whose metrics throw keeps the last values; the heartbeat still goes out.
         }
     }
     if (!m.status->write(h)) {
