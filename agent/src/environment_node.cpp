@@ -240,7 +240,12 @@ struct EnvironmentNode::Impl {
         }
         // Their observation readers: a heartbeat proves the agent runs, not that this writer matched
         // its reader yet. Lock-step resends cover a late match; this only avoids the first resend.
-        (void)observations->wait_for_matched(static_cast<std::int32_t>(seats.size()), std::chrono::seconds(5));
+        // Heartbeats are taken meanwhile, or the first lease check would find every agent silent.
+        const auto matched_by = Clock::now() + std::chrono::seconds(5);
+        while (!stopping.load() && Clock::now() < matched_by &&
+               !observations->wait_for_matched(static_cast<std::int32_t>(seats.size()), std::chrono::milliseconds(100))) {
+            take_input(std::chrono::nanoseconds(0));
+        }
         std::lock_guard<std::mutex> lock(mutex);
         metrics.started = true;
         return true;
