@@ -277,10 +277,12 @@ TEST(SplitRun, FiveProcessesOnTwoVendorsSolveThePuzzleAndAllEndWithTheEnvironmen
         const std::size_t at = log.find(tag);
         ASSERT_NE(at, std::string::npos) << log;
         metrics.push_back(Json::parse(log.substr(at + tag.size(), log.find('\n', at) - at - tag.size())));
-        // Each gateway's claim reached the other one, across the two vendors.
         EXPECT_GE(metrics.back().at("chat_sent").get<std::uint64_t>(), 1u) << id << ": " << metrics.back().dump();
-        EXPECT_GE(metrics.back().at("chat_received").get<std::uint64_t>(), 1u) << id << ": " << metrics.back().dump();
     }
+    // a0's claim reached a1 across the two vendors: a1's claim is final only once it knows a0's,
+    // so the puzzle is not solved without it. a1's claim is not needed by a0 (the first agent's
+    // claim is final at once), and the run may end before it has crossed the vendors' discovery.
+    EXPECT_GE(metrics.at(1).at("chat_received").get<std::uint64_t>(), 1u) << "a1: " << metrics.at(1).dump();
 }
 
 }  // namespace
