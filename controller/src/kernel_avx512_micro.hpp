@@ -7,7 +7,9 @@
 // GCC 12's AVX-512 intrinsics pass an intentionally undefined vector as the unused merge source and then warn
 // about it wherever they are inlined; the value is never read. Only these kernel TUs include this header.
 #pragma GCC diagnostic ignored "-Wuninitialized"
+#if !defined(__clang__)  // a GCC-only warning group; clang warns about the pragma itself
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#endif
 #include <immintrin.h>
 
 #include <array>
