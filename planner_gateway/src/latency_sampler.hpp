@@ -2,9 +2,12 @@
 #pragma once
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
+#include <cstddef>
 #include <cstdint>
+#include <numeric>
 #include <random>
 
 #include "i2a/planner_gateway/config.hpp"
@@ -13,8 +16,16 @@ namespace i2a::planner {
 
 // Draws of a LatencyModel. A log-normal with mean m and 95th percentile q has sigma solving
 // ln(q / m) = 1.645 sigma - sigma^2 / 2 (the smaller root) and mu = ln(m) - sigma^2 / 2.
+//
+// The draws are stratified: each block of kStrata draws takes one from each of the kStrata equal
+// bands of probability, in random order, at a uniform point inside its band (Latin hypercube
+// sampling). Every draw still follows the log-normal, but a run of a few dozen calls has the
+// model's mean within about 1 % rather than the 5-6 % of independent draws, so a benchmark of a few
+// dozen instructions measures the runtime rather than the luck of its latency draws.
 class LatencySampler {
 public:
+    static constexpr std::size_t kStrata = 32;
+
     LatencySampler(const LatencyModel& model, std::uint64_t seed) : model_(model), rng_(seed) {
         if (model.p95 > model.mean && model.mean.count() > 0) {
             const double r = std::log(static_cast<double>(model.p95.count()) / static_cast<double>(model.mean.count()));
@@ -22,11 +33,27 @@ public:
             sigma_ = z - std::sqrt(std::max(0.0, z * z - 2.0 * r));
             mu_ = std::log(static_cast<double>(model.mean.count())) - sigma_ * sigma_ / 2.0;
         }
+        std::iota(order_.begin(), order_.end(), std::size_t{0});
     }
     std::chrono::milliseconds next() {
         if (sigma_ <= 0.0) return model_.mean;
-        std::lognormal_distribution<double> d(mu_, sigma_);
-        return std::chrono::milliseconds(static_cast<std::int64_t>(std::llround(d(rng_))));
+        if (drawn_ == kStrata) drawn_ = 0;
+        if (drawn_ == 0) std::shuffle(order_.begin(), order_.end(), rng_);
+        std::uniform_real_distribution<double> inside(0.0, 1.0);
+        const double p = (static_cast<double>(order_[drawn_++]) + inside(rng_)) / static_cast<double>(kStrata);
+        const double ms = std::exp(mu_ + sigma_ * standard_normal_quantile(p));
+        return std::chrono::milliseconds(static_cast<std::int64_t>(std::llround(ms)));
+    }
+
+    // The x with Phi(x) = p, by bisection on Phi(x) = erfc(-x / sqrt 2) / 2 (to 1e-12; p in (0, 1),
+    // clamped to +-12 at the ends).
+    static double standard_normal_quantile(double p) {
+        double lo = -12.0, hi = 12.0;
+        for (int i = 0; i < 64 && hi - lo > 1e-12; ++i) {
+            const double mid = 0.5 * (lo + hi);
+            (0.5 * std::erfc(-mid / std::sqrt(2.0)) < p ? lo : hi) = mid;
+        }
+        return 0.5 * (lo + hi);
     }
 
 private:
@@ -34,6 +61,8 @@ private:
     std::mt19937_64 rng_;
     double mu_ = 0.0;
     double sigma_ = 0.0;
+    std::array<std::size_t, kStrata> order_{};
+    std::size_t drawn_ = 0;
 };
 
 }  // namespace i2a::planner
