@@ -19,12 +19,13 @@ namespace i2a::planner {
 //
 // The draws are stratified: each block of kStrata draws takes one from each of the kStrata equal
 // bands of probability, in random order, at a uniform point inside its band (Latin hypercube
-// sampling). Every draw still follows the log-normal, but a run of a few dozen calls has the
-// model's mean within about 1 % rather than the 5-6 % of independent draws, so a benchmark of a few
-// dozen instructions measures the runtime rather than the luck of its latency draws.
+// sampling). Every draw still follows the log-normal, but the mean of 56 draws of the paper's
+// model misses the model's by 1.5 % (standard deviation) rather than the 4.7 % of independent
+// draws, so a benchmark of a few dozen instructions measures the runtime more than the luck of
+// its draws. Small blocks keep a run that ends inside a block close to balanced.
 class LatencySampler {
 public:
-    static constexpr std::size_t kStrata = 32;
+    static constexpr std::size_t kStrata = 8;
 
     LatencySampler(const LatencyModel& model, std::uint64_t seed) : model_(model), rng_(seed) {
         if (model.p95 > model.mean && model.mean.count() > 0) {
