@@ -13,17 +13,7 @@ i2a_add_test(planner_faults_test LABEL reliability
   LIBRARIES i2a::planner_gateway i2a_fault_server i2a_test_common)
 
 # Whole runs, once per compiled-in vendor (I2A_TEST_VENDOR selects it).
-add_executable(run_faults_test run_faults_test.cpp)
-target_link_libraries(run_faults_test PRIVATE GTest::gtest GTest::gtest_main i2a_test_common i2a_fault_server
-  i2a::agent i2a_bench_transport nlohmann_json::nlohmann_json)
+i2a_add_vendor_test(run_faults_test LABEL reliability TIMEOUT 240 RESOURCE_LOCK i2a_faults_domain CLI
+  SOURCES run_faults_test.cpp
+  LIBRARIES i2a_fault_server i2a::agent i2a_bench_transport nlohmann_json::nlohmann_json)
 target_include_directories(run_faults_test PRIVATE ${PROJECT_SOURCE_DIR}/tests/agent)
-target_compile_definitions(run_faults_test PRIVATE I2A_CLI="$<TARGET_FILE:i2a>")
-add_dependencies(run_faults_test i2a)
-i2a_target_warnings(run_faults_test)
-get_property(faults_backends GLOBAL PROPERTY I2A_BACKENDS)
-foreach(vendor ${faults_backends})
-  gtest_discover_tests(run_faults_test
-    TEST_PREFIX "${vendor}."
-    PROPERTIES LABELS reliability ENVIRONMENT "I2A_TEST_VENDOR=${vendor}" TIMEOUT 240 RESOURCE_LOCK i2a_faults_domain
-    DISCOVERY_TIMEOUT 60)
-endforeach()

@@ -23,17 +23,9 @@ add_dependencies(kitchen_cli_test i2a)
 
 # The example scenarios (two chefs, hub chat, language-model planners against the loopback
 # chat-completions server) through run_scenario over real DDS, once per compiled-in vendor.
-add_executable(kitchen_scenario_tests scenario_test.cpp)
-target_link_libraries(kitchen_scenario_tests PRIVATE GTest::gtest GTest::gtest_main i2a_test_common i2a::kitchen
-  i2a_pg_chat_server)
+i2a_add_vendor_test(kitchen_scenario_tests LABEL integration TIMEOUT 180
+  SOURCES scenario_test.cpp
+  LIBRARIES i2a::kitchen i2a_pg_chat_server)
 target_include_directories(kitchen_scenario_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/agent
   ${PROJECT_SOURCE_DIR}/tests/planner_gateway)
 target_compile_definitions(kitchen_scenario_tests PRIVATE I2A_KITCHEN_EXAMPLES="${PROJECT_SOURCE_DIR}/examples/kitchen")
-i2a_target_warnings(kitchen_scenario_tests)
-get_property(kitchen_backends GLOBAL PROPERTY I2A_BACKENDS)
-foreach(vendor ${kitchen_backends})
-  gtest_discover_tests(kitchen_scenario_tests
-    TEST_PREFIX "${vendor}."
-    PROPERTIES LABELS integration ENVIRONMENT "I2A_TEST_VENDOR=${vendor}" TIMEOUT 180
-    DISCOVERY_TIMEOUT 60)
-endforeach()

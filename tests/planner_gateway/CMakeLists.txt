@@ -43,19 +43,9 @@ add_test(NAME planner_core_links_without_dds
 set_tests_properties(planner_core_links_without_dds PROPERTIES LABELS unit)
 
 # The gateway over real DDS, once per compiled-in vendor (I2A_TEST_VENDOR selects it).
-add_executable(test_planner_gateway_dds test_gateway_dds.cpp)
-target_link_libraries(test_planner_gateway_dds PRIVATE GTest::gtest GTest::gtest_main i2a_test_common i2a::planner_gateway
-  i2a_bench_transport)
-target_compile_definitions(test_planner_gateway_dds PRIVATE I2A_CLI="$<TARGET_FILE:i2a>")
-add_dependencies(test_planner_gateway_dds i2a)
-i2a_target_warnings(test_planner_gateway_dds)
-get_property(pg_backends GLOBAL PROPERTY I2A_BACKENDS)
-foreach(vendor ${pg_backends})
-  gtest_discover_tests(test_planner_gateway_dds
-    TEST_PREFIX "${vendor}."
-    PROPERTIES LABELS integration ENVIRONMENT "I2A_TEST_VENDOR=${vendor}" TIMEOUT 120
-    DISCOVERY_TIMEOUT 60)
-endforeach()
+i2a_add_vendor_test(test_planner_gateway_dds LABEL integration CLI
+  SOURCES test_gateway_dds.cpp
+  LIBRARIES i2a::planner_gateway i2a_bench_transport)
 
 # A command-line front end for end-to-end checks (doctor, planner, per-call overhead); not a test.
 add_executable(planner_gateway_probe probe.cpp)
