@@ -72,9 +72,10 @@ TransportConfig parse_transport(const yaml::Node& t) {
     }
     if (t.has("network")) {
         const yaml::Node n = t["network"];
-        n.expect_keys({"interfaces", "multicast", "initial_peers", "max_participant_index"});
+        n.expect_keys({"interfaces", "multicast", "initial_peers", "max_participant_index", "shared_memory"});
         if (n.has("interfaces")) out.network.interfaces = n["interfaces"].as_string_list();
         if (n.has("multicast")) out.network.multicast = n["multicast"].as_bool();
+        if (n.has("shared_memory")) out.network.shared_memory = n["shared_memory"].as_bool();
         if (n.has("initial_peers")) out.network.initial_peers = n["initial_peers"].as_string_list();
         if (n.has("max_participant_index")) {
             out.network.max_participant_index = static_cast<std::int32_t>(n["max_participant_index"].as_int(1, 120));

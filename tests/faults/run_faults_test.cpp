@@ -172,24 +172,35 @@ TEST(KilledProcess, AnEnvironmentKilledMidEpisodeLeavesTheAgentsWaitingAndItsRes
     StatusWatch status(domain(2));
     CliProcess a0(cli, "agent " + scenario + " --agent a0 --json", dir.path(), "a0");
     CliProcess a1(cli, "agent " + scenario + " --agent a1 --json", dir.path(), "a1");
+    const auto heard = [&] {
+        const auto s = status.latest("a0");
+        return s ? s->stamp_ns : 0;
+    };
+    // The step a0 stands at once the kill has settled: an observation the environment wrote just
+    // before it died may still be acted on, and a heartbeat may predate that step, so the step is
+    // read from the second heartbeat that follows the kill.
+    const auto settled_step = [&] {
+        for (int i = 0; i < 2; ++i) {
+            const std::int64_t stamp = heard();
+            if (!eventually([&] { return heard() > stamp; })) return std::int64_t{-1};
+        }
+        return status.step("a0");
+    };
     std::int64_t step_at_kill = 0;
     {
         CliProcess env(cli, "env " + scenario + " --json", dir.path(), "env_first");
         ASSERT_TRUE(eventually([&] { return status.step("a0") >= 200; }, 60s)) << env.describe("env (first)");
         ASSERT_EQ(::kill(env.pid(), SIGKILL), 0);
         EXPECT_EQ(exit_code(env, "env (first)"), 128 + SIGKILL);
-        step_at_kill = status.step("a0");
+        step_at_kill = settled_step();
+        ASSERT_GE(step_at_kill, 200) << "a0's heartbeats stopped\n" << a0.describe("a0");
     }
     // With the environment gone the agents stay up, heartbeating, and wait: no step is taken.
-    const auto heard = [&] {
-        const auto s = status.latest("a0");
-        return s ? s->stamp_ns : 0;
-    };
     const std::int64_t stamp = heard();
     ASSERT_TRUE(eventually([&] { return heard() > stamp; })) << "a0's heartbeats stopped\n" << a0.describe("a0");
     EXPECT_FALSE(a0.wait(0ms).has_value()) << a0.describe("a0");
     EXPECT_FALSE(a1.wait(0ms).has_value()) << a1.describe("a1");
-    EXPECT_LE(status.step("a0"), step_at_kill + 1);
+    EXPECT_EQ(status.step("a0"), step_at_kill);
     // A new environment starts the run again from step 0: the agents take its steps (lower than the
     // ones they saw) as a new run, act on every one, and end with it.
     CliProcess env(cli, "env " + scenario + " --json", dir.path(), "env_second");

@@ -78,6 +78,7 @@ TEST_F(ConfigYaml, FullFileIsParsed) {
                              "    multicast: false\n"
                              "    initial_peers: [127.0.0.1, 10.0.0.2]\n"
                              "    max_participant_index: 40\n"
+                             "    shared_memory: true\n"
                              "qos:\n"
                              "  profiles:\n"
                              "    fast_frames:\n"
@@ -97,6 +98,8 @@ TEST_F(ConfigYaml, FullFileIsParsed) {
     EXPECT_FALSE(c.transport.network.multicast);
     EXPECT_EQ(c.transport.network.initial_peers, (std::vector<std::string>{"127.0.0.1", "10.0.0.2"}));
     EXPECT_EQ(c.transport.network.max_participant_index, 40);
+    EXPECT_TRUE(c.transport.network.shared_memory);
+    EXPECT_FALSE(NetworkConfig{}.shared_memory);
 
     const QosProfile& obs = c.qos.for_topic(MessageKind::Observation);
     EXPECT_EQ(obs.name, "fast_frames");
@@ -144,6 +147,7 @@ TEST_F(ConfigYaml, BadValuesAreNamed) {
     expect_error("qos:\n  topics:\n    chat: {history: keep_some}\n", 3, {"keep_some", "keep_last, keep_all"});
     expect_error("qos:\n  topics:\n    chat: {max_sample_bytes: 2TB}\n", 3, {"max_sample_bytes", "byte count"});
     expect_error("transport:\n  network:\n    multicast: perhaps\n", 3, {"transport.network.multicast", "true or false"});
+    expect_error("transport:\n  network:\n    shared_memory: 2\n", 3, {"transport.network.shared_memory", "true or false"});
 }
 
 TEST_F(ConfigYaml, DomainOutOfRangeIsRefused) {

@@ -231,6 +231,34 @@ TEST_F(FastDds, LoopbackUnicastOnlyWorks) {
     expect_same(got, full_stop_event(5));
 }
 
+// Fast DDS's shared-memory segments this process has mapped.
+std::size_t shared_memory_mappings() {
+    std::ifstream maps("/proc/self/maps");
+    std::size_t n = 0;
+    for (std::string line; std::getline(maps, line);) n += line.find("/dev/shm/fastrtps_") != std::string::npos;
+    return n;
+}
+
+TEST_F(FastDds, SharedMemoryIsUsedOnlyWhenTheNetworkSectionAsksForIt) {
+    const std::size_t before = shared_memory_mappings();
+    for (const bool shm : {false, true}) {
+        mw::TransportConfig t = fast();
+        t.network.shared_memory = shm;
+        Link<msg::StopEvent> link(keep_all(), test_topic(shm ? "stop_shm" : "stop_udp"), t);
+        ASSERT_TRUE(link.matched());
+        ASSERT_TRUE(link.writer.write(full_stop_event(5)));
+        ASSERT_TRUE(link.reader.wait_for_data(10s));
+        msg::StopEvent got;
+        ASSERT_TRUE(link.reader.take_one(got));
+        expect_same(got, full_stop_event(5));
+        if (shm) {
+            EXPECT_GT(shared_memory_mappings(), before) << "shared_memory: true maps Fast DDS's segments";
+        } else {
+            EXPECT_EQ(shared_memory_mappings(), before) << "the default, shared_memory: false, maps none";
+        }
+    }
+}
+
 TEST_F(FastDds, UnknownInterfaceIsNamed) {
     mw::TransportConfig t = fast();
     t.network.interfaces = {"nosuch0"};

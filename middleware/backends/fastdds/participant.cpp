@@ -226,9 +226,9 @@ void apply_network(const NetworkConfig& net, std::int32_t domain_id, dds::Domain
         // Shared memory never leaves the host: it stays when loopback is allowed, goes otherwise.
         const bool loopback = std::any_of(addresses.begin(), addresses.end(), is_loopback);
         qos.transport().user_transports.clear();
-        add_builtin_transports(qos, addresses, loopback);
+        add_builtin_transports(qos, addresses, loopback && net.shared_memory);
     } else if (qos.transport().use_builtin_transports) {
-        add_builtin_transports(qos, {}, true);
+        add_builtin_transports(qos, {}, net.shared_memory);
     }
     const auto range = static_cast<std::uint32_t>(net.max_participant_index) + 1;
     for (auto& transport : qos.transport().user_transports) transport->maxInitialPeersRange = range;

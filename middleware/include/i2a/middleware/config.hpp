@@ -24,6 +24,11 @@ struct NetworkConfig {
     std::vector<std::string> initial_peers;
     /// Highest participant index probed on each unicast peer (participants per host per domain).
     std::int32_t max_participant_index = 32;
+    /// Fast DDS only: its shared-memory transport between participants of one host, beside UDP.
+    /// Off by default: over it, a process that is killed and restarted with the same participant
+    /// index can stay unreachable from the processes that outlived it (they keep writing into the
+    /// dead process's segment). Cyclone DDS ignores it (its iceoryx transport is vendor XML's to enable).
+    bool shared_memory = false;
 };
 
 /// The vendor a TransportConfig names by default: "cyclonedds" when it is compiled in, else the other
