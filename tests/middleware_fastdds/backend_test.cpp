@@ -54,6 +54,14 @@ struct Link {
           writer(pub.create_writer<T>(qos, topic)) {}
     /// Both sides see each other.
     bool matched() const { return reader.wait_for_matched(1, 10s) && writer.wait_for_matched(1, 10s); }
+    /// One stop event of `step` goes from the writer to the reader unchanged.
+    void expect_stop_event_delivered(std::uint64_t step) {
+        ASSERT_TRUE(writer.write(full_stop_event(step)));
+        ASSERT_TRUE(reader.wait_for_data(10s));
+        msg::StopEvent got;
+        ASSERT_TRUE(reader.take_one(got));
+        expect_same(got, full_stop_event(step));
+    }
 
     mw::Participant pub;
     mw::Participant sub;
@@ -224,11 +232,7 @@ TEST_F(FastDds, LoopbackUnicastOnlyWorks) {
     t.network.max_participant_index = 8;
     Link<msg::StopEvent> link(keep_all(), test_topic("stop"), t);
     ASSERT_TRUE(link.matched());
-    ASSERT_TRUE(link.writer.write(full_stop_event(5)));
-    ASSERT_TRUE(link.reader.wait_for_data(10s));
-    msg::StopEvent got;
-    ASSERT_TRUE(link.reader.take_one(got));
-    expect_same(got, full_stop_event(5));
+    link.expect_stop_event_delivered(5);
 }
 
 // Fast DDS's shared-memory segments this process has mapped.
@@ -246,11 +250,7 @@ TEST_F(FastDds, SharedMemoryIsUsedOnlyWhenTheNetworkSectionAsksForIt) {
         t.network.shared_memory = shm;
         Link<msg::StopEvent> link(keep_all(), test_topic(shm ? "stop_shm" : "stop_udp"), t);
         ASSERT_TRUE(link.matched());
-        ASSERT_TRUE(link.writer.write(full_stop_event(5)));
-        ASSERT_TRUE(link.reader.wait_for_data(10s));
-        msg::StopEvent got;
-        ASSERT_TRUE(link.reader.take_one(got));
-        expect_same(got, full_stop_event(5));
+        link.expect_stop_event_delivered(5);
         if (shm) {
             EXPECT_GT(shared_memory_mappings(), before) << "shared_memory: true maps Fast DDS's segments";
         } else {
