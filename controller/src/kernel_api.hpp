@@ -50,6 +50,9 @@ struct MatView {
     int rows;
     int panels;
     int ksteps;
+    /// Whether all the weights a step reads are few enough to stay in the last-level cache between steps (the
+    /// avx2 fp32 kernel prefetches for one or two items only then).
+    bool cached;
 };
 
 /// y[b * ys + r] = sum_k W[r, k] x[b, k] + bias[r] (+ add[b * as + r] when `add` is not null) for r < rows,

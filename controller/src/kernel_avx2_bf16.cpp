@@ -28,7 +28,8 @@ struct OpBf16 {
     static constexpr int kWRegs = 1, kXRegs = 1;  // registers of one weight half, of one item's activation
     // Software prefetch 2 KiB ahead at every batch size: these kernels do more work per byte than fp32 and leave the
     // hardware prefetcher behind (measured on Zen 5, one item, 50 MB from DRAM: bf16 46 -> 51 GB/s, int8 45 -> 53).
-    static constexpr int kPrefetchBytes = 2048, kPrefetchMinBatch = 1;
+    static constexpr int kPrefetchBytes = 2048;
+    static int prefetch_from(const MatView&) { return 1; }
     static int scales_per_item(int) { return 0; }
     static void stage(Stage& s, const std::uint32_t* x, int k0, int k1) {
         int k = k0;

@@ -19,9 +19,12 @@ struct OpF32 {
     static constexpr int halves_per_block(int b) { return b == 1 ? 8 : b == 2 ? 6 : b == 3 ? 4 : 2; }
     static constexpr int items_per_pass(int b) { return b <= 5 ? b : b == 6 ? 3 : 4; }
     static constexpr int kWRegs = 1, kXRegs = 1;  // registers of one weight half, of one item's activation
-    // Software prefetch from 3 items on, 4 KiB ahead (as in the AVX-512 kernel: for fewer items the hardware
-    // prefetcher alone streams faster, measured 53 -> 45-50 GB/s from DRAM with a prefetch at one item).
-    static constexpr int kPrefetchBytes = 4096, kPrefetchMinBatch = 3;
+    // Software prefetch 4 KiB ahead from 3 items on (as in the AVX-512 kernel), and for one or two when the step's
+    // weights stay in the last-level cache (MatView::cached). Measured on Zen 5 over whole steps at one item
+    // (thread CPU time, alternating runs): size12m (25 MB per step from L3, short panels the hardware prefetcher
+    // does not follow) 0.61 -> 0.46 ms of products with it, size50m (100 MB from DRAM) 25 % slower with it.
+    static constexpr int kPrefetchBytes = 4096;
+    static int prefetch_from(const MatView& w) { return w.cached ? 1 : 3; }
     static int scales_per_item(int) { return 0; }
     static void stage(Stage&, const std::uint32_t*, int, int) {}
     static constexpr int kSubsteps = 1;

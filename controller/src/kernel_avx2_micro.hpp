@@ -7,9 +7,8 @@
 // substeps per word (Op::kSubsteps: bf16 takes a word's two columns one after the other), how a block's activations
 // are staged (Op::stage), how the accumulator becomes 8 floats, its register blocking per batch size
 // (halves_per_block, items_per_pass, the registers one W and one X take) and its software prefetch (how far ahead in
-// each panel stream, from which batch on). Everything here has internal
-// linkage, and no C++ standard header is included: no symbol is shared between TUs compiled with different
-// instruction sets.
+// each panel stream, from which batch size on for a given matrix). Everything here has internal linkage, and no C++
+// standard header is included: no symbol is shared between TUs compiled with different instruction sets.
 #pragma once
 
 #include <immintrin.h>
@@ -41,7 +40,7 @@ struct BlockState {
 // - WLive: the R weight halves of a substep are loaded once and meet the N items' activations one by one.
 // Both add each accumulator's products in the same order (word by word, substep by substep), so results do not depend
 // on the blocking, hence not on how many items share a pass.
-template <class Op, int R, int B, int First, int N, bool WLive>
+template <class Op, int R, int B, int First, int N, bool WLive, bool Prefetch>
 inline void item_pass(BlockState<Op, R, B>& s, const std::uint32_t* x, std::size_t xs, int k0, int k1, int j,
                       int nblocks, const float* xscale) {
     typename Op::Acc acc[R][N];
@@ -51,16 +50,17 @@ inline void item_pass(BlockState<Op, R, B>& s, const std::uint32_t* x, std::size
         for (int b = 0; b < N; ++b) acc[r][b] = Op::zero();
     for (int k = k0; k < k1; ++k) {
         const int kk = k - k0;
-        if constexpr (First == 0 && B >= Op::kPrefetchMinBatch) {
+        if constexpr (First == 0 && Prefetch) {
             // Op::kPrefetchBytes ahead in each panel's stream (once per block: later passes find the block in cache);
             // near a panel's end, that far into the same panel of the next register block.
-            constexpr int kMaxPanels = R / 2 + 1;
+            // The halves lie in R / 2 panels, or one more when the block starts at an odd half (R odd or a remainder
+            // block): the first R / 2 prefetches need no test.
             const std::size_t ahead = static_cast<std::size_t>(k) * 64 + Op::kPrefetchBytes;
             const std::uint8_t* pf = s.panel0 + ahead + (ahead >= s.pstride ? (s.panels - 1) * s.pstride : 0);
 #pragma GCC unroll 16
-            for (int p = 0; p < kMaxPanels; ++p) {
-                if (p < s.panels) _mm_prefetch(reinterpret_cast<const char*>(pf + p * s.pstride), _MM_HINT_T0);
-            }
+            for (int p = 0; p < R / 2; ++p)
+                _mm_prefetch(reinterpret_cast<const char*>(pf + p * s.pstride), _MM_HINT_T0);
+            if (s.panels > R / 2) _mm_prefetch(reinterpret_cast<const char*>(pf + (R / 2) * s.pstride), _MM_HINT_T0);
         }
         const std::size_t offset = static_cast<std::size_t>(k) * 64;
         // A word may hold several columns that the Op takes one after the other (bf16: the even, then the odd one);
@@ -112,15 +112,15 @@ inline void item_pass(BlockState<Op, R, B>& s, const std::uint32_t* x, std::size
 }
 
 // Every pass of Op::kPass(B) items (the last one shorter) over one block.
-template <class Op, int R, int B, int First>
+template <class Op, int R, int B, int First, bool Prefetch>
 inline void item_passes(BlockState<Op, R, B>& s, const std::uint32_t* x, std::size_t xs, int k0, int k1, int j,
                         int nblocks, const float* xscale) {
     constexpr int C = Op::items_per_pass(B);
     constexpr int N = B - First < C ? B - First : C;
     // Whichever of the weight halves and the activations take fewer registers stay live.
     constexpr bool WLive = R * Op::kWRegs <= N * Op::kXRegs;
-    item_pass<Op, R, B, First, N, WLive>(s, x, xs, k0, k1, j, nblocks, xscale);
-    if constexpr (First + N < B) item_passes<Op, R, B, First + N>(s, x, xs, k0, k1, j, nblocks, xscale);
+    item_pass<Op, R, B, First, N, WLive, Prefetch>(s, x, xs, k0, k1, j, nblocks, xscale);
+    if constexpr (First + N < B) item_passes<Op, R, B, First + N, Prefetch>(s, x, xs, k0, k1, j, nblocks, xscale);
 }
 
 // R halves x B items over all k: per block, the items' activations are staged (Op::stage), then each pass of items
@@ -147,7 +147,12 @@ inline void micro(const MatView& w, int half0, const std::uint32_t* x, std::size
         const int k1 = k0 + Op::kBlock < w.ksteps ? k0 + Op::kBlock : w.ksteps;
 #pragma GCC unroll 8
         for (int b = 0; b < B; ++b) Op::stage(s.stage[b], x + b * xs, k0, k1);
-        item_passes<Op, R, B, 0>(s, x, xs, k0, k1, j, nblocks, xscale);
+        // Software prefetch from Op's batch size on (Op::prefetch_from).
+        if (B >= Op::prefetch_from(w)) {
+            item_passes<Op, R, B, 0, true>(s, x, xs, k0, k1, j, nblocks, xscale);
+        } else {
+            item_passes<Op, R, B, 0, false>(s, x, xs, k0, k1, j, nblocks, xscale);
+        }
     }
 #pragma GCC unroll 16
     for (int r = 0; r < R; ++r) {

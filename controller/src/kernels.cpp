@@ -346,7 +346,8 @@ MatView PackedMatrix::view() const noexcept {
                    row_sum_.empty() ? nullptr : row_sum_.data(),
                    rows_,
                    panels_,
-                   ksteps_};
+                   ksteps_,
+                   cached_};
 }
 
 std::size_t PackedMatrix::bytes() const noexcept {

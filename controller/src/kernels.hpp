@@ -89,6 +89,8 @@ class PackedMatrix {
     std::uint64_t macs() const noexcept {
         return static_cast<std::uint64_t>(rows_) * static_cast<std::uint64_t>(cols_);
     }
+    /// Marks the weights as staying in the last-level cache between steps (see MatView::cached).
+    void set_cached(bool cached) noexcept { cached_ = cached; }
 
     /// Converts `batch` input rows into activation words (`xs` words per row) and scales (scale_stride() per row).
     void prepare(const float* in, std::size_t in_stride, int batch, std::uint32_t* x, std::size_t xs,
@@ -108,6 +110,7 @@ class PackedMatrix {
     int cols_ = 0;
     int panels_ = 0;
     int ksteps_ = 0;
+    bool cached_ = false;
     AlignedVector<std::uint8_t> data_;
     AlignedVector<float> bias_;
     AlignedVector<float> scale_;

@@ -157,6 +157,57 @@ struct Packer {
     }
 };
 
+// Calls f(matrix, norm_scale_floats, uses) for every matrix a step reads (`uses`: how many products per agent:
+// output pixels for a convolution, 1 otherwise) and g(columns, other_floats) for its one-hot columns
+// (other_floats: the bias and norm scale of a layer that has no matrix).
+// M is Model::Impl or const Model::Impl.
+template <class M, class F, class G>
+void for_each_step_matrix(M& m, bool with_value, F f, G g) {
+    auto dense = [&f, &g](auto& l) {
+        if (l.matrix.rows() > 0) f(l.matrix, l.norm_scale.size(), 1u);
+        if (!l.onehot.empty()) g(l.onehot, l.matrix.rows() > 0 ? 0 : l.bias.size() + l.norm_scale.size());
+    };
+    auto stack = [&dense](auto& v) {
+        for (auto& l : v) dense(l);
+    };
+    auto block = [&f](auto& l) {
+        for (auto& b : l.blocks) f(b, std::size_t{0}, 1u);
+        f(l.shared, l.norm_scale.size(), 1u);
+    };
+    // Not the instruction layers (m.instr): a step does not read them (they run when an embedding changes).
+    stack(m.enc);
+    for (auto& c : m.cnn) f(c.matrix, c.norm_scale.size(), static_cast<unsigned>(c.out_width() * c.out_height()));
+    for (auto& l : m.dynin) dense(l);
+    block(m.dynhid);
+    block(m.dyngru);
+    dense(m.post0);
+    dense(m.post_out);
+    stack(m.actor);
+    dense(m.actor_out);
+    stack(m.stop);
+    dense(m.stop_out);
+    if (with_value) {
+        stack(m.value);
+        dense(m.value_out);
+    }
+}
+
+// Up to this many packed weight bytes per step, a step's weights stay in the last-level cache between steps
+// (MatView::cached). Measured on Zen 5 (32 MB of L3 per 8 cores, shared with other processes), avx2 fp32 at one
+// item: software prefetch made size12m's products (25 MB) 15-25 % faster and size50m's (100 MB, from DRAM) 25 %
+// slower.
+constexpr std::size_t kCachedBytes = std::size_t{32} << 20;
+
+void mark_cached(Model::Impl& m) {
+    std::size_t bytes = 0;
+    const auto no_columns = [](const OneHotColumns&, std::size_t) {};
+    for_each_step_matrix(
+        m, false, [&bytes](const PackedMatrix& mat, std::size_t, unsigned) { bytes += mat.bytes(); }, no_columns);
+    const bool cached = bytes <= kCachedBytes;
+    for_each_step_matrix(
+        m, true, [cached](PackedMatrix& mat, std::size_t, unsigned) { mat.set_cached(cached); }, no_columns);
+}
+
 }  // namespace
 
 Model::Model(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
@@ -243,6 +294,7 @@ std::shared_ptr<const Model> Model::create(const HyperParams& hp, const Weights&
         }
         if (!placed) throw Error("controller: layer '" + n + "' has no place in the model");
     }
+    mark_cached(m);
     impl->max_ksteps = pk.max_ksteps;
     impl->max_scale_stride = pk.max_scale_stride;
     const detail::ElementwiseOps ops = detail::elementwise_for(path);
@@ -299,44 +351,6 @@ const HyperParams& Model::hparams() const noexcept { return impl_->hp; }
 Precision Model::precision() const noexcept { return impl_->options.precision; }
 const char* Model::kernel_name() const noexcept { return impl_->kernel_name; }
 SimdPath Model::simd_path() const noexcept { return impl_->path; }
-
-namespace {
-
-// Calls f(matrix, norm_scale_floats, uses) for every matrix a step reads (`uses`: how many products per agent:
-// output pixels for a convolution, 1 otherwise) and g(columns, other_floats) for its one-hot columns
-// (other_floats: the bias and norm scale of a layer that has no matrix).
-template <class F, class G>
-void for_each_step_matrix(const Model::Impl& m, bool with_value, F f, G g) {
-    auto dense = [&f, &g](const DenseLayer& l) {
-        if (l.matrix.rows() > 0) f(l.matrix, l.norm_scale.size(), 1u);
-        if (!l.onehot.empty()) g(l.onehot, l.matrix.rows() > 0 ? 0 : l.bias.size() + l.norm_scale.size());
-    };
-    auto stack = [&dense](const std::vector<DenseLayer>& v) {
-        for (const auto& l : v) dense(l);
-    };
-    auto block = [&f](const BlockLayer& l) {
-        for (const auto& b : l.blocks) f(b, std::size_t{0}, 1u);
-        f(l.shared, l.norm_scale.size(), 1u);
-    };
-    // Not the instruction layers (m.instr): a step does not read them (they run when an embedding changes).
-    stack(m.enc);
-    for (const auto& c : m.cnn) f(c.matrix, c.norm_scale.size(), static_cast<unsigned>(c.out_width() * c.out_height()));
-    for (const auto& l : m.dynin) dense(l);
-    block(m.dynhid);
-    block(m.dyngru);
-    dense(m.post0);
-    dense(m.post_out);
-    stack(m.actor);
-    dense(m.actor_out);
-    stack(m.stop);
-    dense(m.stop_out);
-    if (with_value) {
-        stack(m.value);
-        dense(m.value_out);
-    }
-}
-
-}  // namespace
 
 std::size_t Model::step_weight_bytes(bool with_value, std::size_t batch) const noexcept {
     std::size_t bytes = 0;

@@ -113,8 +113,9 @@ class Kernels : public ::testing::TestWithParam<SimdPath> {};
 INSTANTIATE_TEST_SUITE_P(Paths, Kernels, ::testing::Values(SimdPath::avx2, SimdPath::avx512), path_name);
 
 // Each precision's kernel against its portable kernel on odd shapes and batches (padding, masks, every register
-// blocking of 1..8 items, the batch > 8 path). int8 accumulates exactly in both; fp32/bf16 differ only in
-// summation order.
+// blocking of 1..8 items, the batch > 8 path, blocks that start at an odd half, panels longer than the prefetch
+// distance), with the weights marked as streamed from memory and as cache-resident. int8 accumulates exactly in both;
+// fp32/bf16 differ only in summation order.
 TEST_P(Kernels, SimdMatchesPortable) {
     const SimdPath path = GetParam();
     I2A_REQUIRE_PATH(path, Precision::fp32);
@@ -125,17 +126,18 @@ TEST_P(Kernels, SimdMatchesPortable) {
         for (auto [rows, cols, batch] :
              {std::tuple{1, 1, 1}, std::tuple{17, 3, 2}, std::tuple{33, 130, 5}, std::tuple{200, 77, 8},
               std::tuple{48, 300, 11}, std::tuple{129, 64, 20}, std::tuple{20, 2500, 3}, std::tuple{72, 131, 4},
-              std::tuple{136, 129, 6}, std::tuple{9, 40, 7}, std::tuple{264, 65, 1}, std::tuple{56, 257, 2}}) {
+              std::tuple{136, 129, 6}, std::tuple{9, 40, 7}, std::tuple{264, 65, 1}, std::tuple{56, 257, 2},
+              std::tuple{264, 700, 3}, std::tuple{520, 96, 1}}) {
             std::vector<float> wt(static_cast<std::size_t>(rows) * cols), bias(rows),
                 x(static_cast<std::size_t>(batch) * cols);
             for (auto& v : wt) v = nd(gen);
             for (auto& v : bias) v = nd(gen);
             for (auto& v : x) v = nd(gen);
-            std::vector<float> y[2], scales[2];
+            std::vector<float> y[2], scales[2], y_cached;
             std::vector<std::uint32_t> words[2];
             for (int simd = 0; simd < 2; ++simd) {
-                const detail::PackedMatrix m(wt.data(), rows, cols, cols, bias.data(), p,
-                                             simd == 1 ? path : SimdPath::portable);
+                detail::PackedMatrix m(wt.data(), rows, cols, cols, bias.data(), p,
+                                       simd == 1 ? path : SimdPath::portable);
                 // One guard word after the activations of every item: the conversion writes only its own words.
                 const std::size_t xs = m.ksteps() + 1;
                 words[simd].assign(batch * xs, 0xdeadbeefu);
@@ -144,6 +146,12 @@ TEST_P(Kernels, SimdMatchesPortable) {
                 y[simd].assign(static_cast<std::size_t>(batch) * (rows + 3), 7.0f);
                 m.prepare(x.data(), cols, batch, words[simd].data(), xs, scales[simd].data());
                 m.multiply(words[simd].data(), xs, scales[simd].data(), batch, y[simd].data(), rows + 3);
+                if (simd == 1) {
+                    // Weights marked as cache-resident (the kernels may then prefetch differently): the same result.
+                    m.set_cached(true);
+                    y_cached.assign(y[1].size(), 7.0f);
+                    m.multiply(words[1].data(), xs, scales[1].data(), batch, y_cached.data(), rows + 3);
+                }
             }
             const std::string what = std::string(to_string(p)) + " " + to_string(path) + " " + std::to_string(rows) +
                                      "x" + std::to_string(cols) + " batch " + std::to_string(batch);
@@ -151,6 +159,7 @@ TEST_P(Kernels, SimdMatchesPortable) {
             EXPECT_EQ(words[1], words[0]) << what;
             EXPECT_EQ(scales[1], scales[0]) << what;
             EXPECT_LT(normalised_error(y[1], y[0], y[0].size()), 1e-6) << what;
+            EXPECT_EQ(y_cached, y[1]) << what;
             for (int b = 0; b < batch; ++b)
                 for (int k = 0; k < 3; ++k) EXPECT_EQ(y[1][b * (rows + 3) + rows + k], 7.0f) << what;
         }
@@ -171,7 +180,7 @@ TEST_P(Kernels, BatchDoesNotChangeAnItemsResult) {
     for (auto& v : x) v = nd(gen);
     for (Precision p : {Precision::fp32, Precision::bf16, Precision::int8}) {
         if (!runs_here(path, p)) continue;
-        const detail::PackedMatrix m(wt.data(), rows, cols, cols, bias.data(), p, path);
+        detail::PackedMatrix m(wt.data(), rows, cols, cols, bias.data(), p, path);
         std::vector<std::uint32_t> words(static_cast<std::size_t>(most) * m.ksteps());
         std::vector<float> scales(static_cast<std::size_t>(most) * m.scale_stride());
         m.prepare(x.data(), cols, most, words.data(), m.ksteps(), scales.data());
@@ -180,11 +189,16 @@ TEST_P(Kernels, BatchDoesNotChangeAnItemsResult) {
             m.multiply(words.data() + b * m.ksteps(), m.ksteps(), scales.data() + b * m.scale_stride(), 1,
                        alone.data() + b * rows, rows);
         }
-        for (int batch = 2; batch <= most; ++batch) {
-            std::vector<float> y(static_cast<std::size_t>(batch) * rows);
-            m.multiply(words.data(), m.ksteps(), scales.data(), batch, y.data(), rows);
-            EXPECT_EQ(std::memcmp(y.data(), alone.data(), y.size() * sizeof(float)), 0)
-                << to_string(p) << " " << to_string(path) << " batch " << batch;
+        // Batches of cache-resident weights (prefetched differently at one or two items) against single items of
+        // streamed ones, and the other way round.
+        for (bool cached : {true, false}) {
+            m.set_cached(cached);
+            for (int batch = cached ? 1 : 2; batch <= most; ++batch) {
+                std::vector<float> y(static_cast<std::size_t>(batch) * rows);
+                m.multiply(words.data(), m.ksteps(), scales.data(), batch, y.data(), rows);
+                EXPECT_EQ(std::memcmp(y.data(), alone.data(), y.size() * sizeof(float)), 0)
+                    << to_string(p) << " " << to_string(path) << " batch " << batch << (cached ? " cached" : "");
+            }
         }
     }
 }
@@ -231,6 +245,25 @@ TEST_P(Kernels, OneHotColumnsSimdMatchesPortable) {
             for (int b = 0; b < batch; ++b)
                 for (int k = 0; k < 2; ++k) EXPECT_EQ(y[1][b * (rows + 2) + rows + k], 7.0f) << what;
         }
+    }
+}
+
+// A model marks its matrices as cache-resident when a step's weights are at most 32 MiB (the avx2 fp32 kernel
+// prefetches for one item only then): size25m's int8 weights (15 MB per step) are, its fp32 ones (56 MB) are not.
+TEST(ModelPacking, MarksCacheResidentWeights) {
+    const HyperParams hp = sizes("size25m");
+    const Weights w = Weights::random(hp, 2);
+    for (Precision p : {Precision::int8, Precision::fp32}) {
+        const auto model = Model::create(hp, w, ModelOptions{p, SimdPath::portable});
+        const Model::Impl& m = model->impl();
+        const bool expected = p == Precision::int8;
+        ASSERT_EQ(model->step_weight_bytes(false) <= (std::size_t{32} << 20), expected) << to_string(p);
+        for (const detail::PackedMatrix* mat : {&m.dynin[0].matrix, &m.dynhid.shared, &m.dyngru.blocks.back(),
+                                                &m.post0.matrix, &m.actor_out.matrix}) {
+            EXPECT_EQ(mat->view().cached, expected) << to_string(p);
+        }
+        // The instruction layers are not a step's: they keep the default.
+        EXPECT_FALSE(m.instr.hid.view().cached) << to_string(p);
     }
 }
 
