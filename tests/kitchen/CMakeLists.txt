@@ -37,3 +37,6 @@ foreach(vendor ${kitchen_backends})
     PROPERTIES LABELS integration ENVIRONMENT "I2A_TEST_VENDOR=${vendor}" TIMEOUT 180
     DISCOVERY_TIMEOUT 60)
 endforeach()
+
+# The trainer's judge of the kitchen (training.hpp) over real episodes.
+i2a_add_test(kitchen_training_tests LABEL unit SOURCES training_test.cpp LIBRARIES i2a::kitchen i2a::replay)

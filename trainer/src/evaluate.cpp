@@ -70,7 +70,7 @@ EvalResult evaluate_instructions(agent::Environment& env, const SubtaskJudge& ju
             s.reward = obs[0].reward;
             s.first = t == 0;
             steps.push_back(std::move(s));
-            if (completion == SIZE_MAX && judge.completed_at_end(steps.data(), steps.size()) == vocab[k].id) {
+            if (completion == SIZE_MAX && judge.completes(steps.data(), steps.size(), vocab[k].id)) {
                 completion = t;
             }
             const auto status = ctl.step_batch(views.data(), setpoints.data(), results.data(), n);

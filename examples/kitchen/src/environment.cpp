@@ -45,7 +45,9 @@ agent::EnvironmentInfo KitchenEnvironment::info() const {
 }
 
 void KitchenEnvironment::reset(std::uint64_t seed) {
-    state_ = config_.random_start ? rules_.random_start(seed) : rules_.start();
+    state_ = config_.random_items ? rules_.random_items_start(seed)
+             : config_.random_start ? rules_.random_start(seed)
+                                    : rules_.start();
     log_.reset(state_);
     last_ = StepResult{};
     invalid_actions_ = 0;
@@ -89,7 +91,7 @@ void KitchenEnvironment::observe(std::size_t agent, msg::Observation& out) const
         out.image_data.clear();
     }
     if (config_.text_state) {
-        out.text_state = text_state(rules_, state_, chef);
+        out.text_state = text_state(rules_, state_, chef, last_.events);
     } else {
         out.text_state.clear();
     }

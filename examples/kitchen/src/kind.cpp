@@ -13,13 +13,14 @@ namespace {
 
 KitchenConfig kitchen_config(const agent::EnvironmentSetup& s) {
     const agent::EnvironmentParams& p = s.params;
-    p.expect_keys({"layout", "horizon", "image_width", "image_height", "random_start", "text_state"});
+    p.expect_keys({"layout", "horizon", "image_width", "image_height", "random_start", "random_items", "text_state"});
     KitchenConfig c;
     c.layout = p.get_string("layout", c.layout);
     c.horizon = s.horizon > 0 ? s.horizon : static_cast<std::uint64_t>(p.get_int("horizon", 400, 1, 1000000));
     c.image_width = static_cast<std::uint32_t>(p.get_int("image_width", 0, 0, 1024));
     c.image_height = static_cast<std::uint32_t>(p.get_int("image_height", 0, 0, 1024));
     c.random_start = p.get_bool("random_start", false);
+    c.random_items = p.get_bool("random_items", false);
     c.text_state = p.get_bool("text_state", true);
     c.seed = s.seed;
     if (s.agents.size() != 2) p.fail("", "the kitchen has two chefs: the scenario must name two agents");

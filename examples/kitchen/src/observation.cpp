@@ -174,7 +174,10 @@ std::optional<FeatureView> decode_features(const std::vector<float>& f) noexcept
     return v;
 }
 
-std::string text_state(const Rules& rules, const KitchenState& s, int chef) {
+namespace {
+
+// The text state; with `events`, the line of what the chef did during the last step.
+std::string text_state_lines(const Rules& rules, const KitchenState& s, int chef, const std::vector<Event>* events) {
     const Layout& layout = rules.layout();
     const Chef& me = s.chefs[static_cast<std::size_t>(chef)];
     const Chef& other = s.chefs[static_cast<std::size_t>(1 - chef)];
@@ -186,6 +189,16 @@ std::string text_state(const Rules& rules, const KitchenState& s, int chef) {
       << ", " << held_phrase(me.held) << "\n";
     o << "partner (chef " << 1 - chef << ", " << colour[1 - chef] << "): " << cell(other.pos) << " facing "
       << to_string(other.dir) << ", " << held_phrase(other.held) << "\n";
+    if (events != nullptr) {
+        o << "your last step: ";
+        bool any = false;
+        for (const Event& e : *events) {
+            if (e.chef != chef) continue;
+            o << (any ? "; " : "") << to_string(e.kind) << " " << to_string(e.item) << " at " << cell(e.tile);
+            any = true;
+        }
+        o << (any ? "" : "no event") << "\n";
+    }
     for (const Pot& p : s.pots) {
         o << "pot " << cell(p.pos) << ": ";
         if (rules.pot_ready(p)) {
@@ -216,6 +229,16 @@ std::string text_state(const Rules& rules, const KitchenState& s, int chef) {
         o << row << "\n";
     }
     return o.str();
+}
+
+}  // namespace
+
+std::string text_state(const Rules& rules, const KitchenState& s, int chef) {
+    return text_state_lines(rules, s, chef, nullptr);
+}
+
+std::string text_state(const Rules& rules, const KitchenState& s, int chef, const std::vector<Event>& events) {
+    return text_state_lines(rules, s, chef, &events);
 }
 
 }  // namespace i2a::kitchen

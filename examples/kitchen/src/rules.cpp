@@ -63,6 +63,29 @@ KitchenState Rules::random_start(std::uint64_t seed) const {
     return s;
 }
 
+KitchenState Rules::random_items_start(std::uint64_t seed) const {
+    KitchenState s = random_start(seed);
+    std::mt19937_64 rng(seed ^ 0x5bd1e9955bd1e995ULL);
+    auto uniform = [&rng](int n) { return static_cast<int>(rng() % static_cast<std::uint64_t>(n)); };
+    auto item = [&uniform]() { return static_cast<Item>(1 + uniform(3)); };
+    for (Chef& c : s.chefs) {
+        c.dir = static_cast<Dir>(uniform(4));
+        c.held = uniform(5) < 2 ? Item::None : item();
+    }
+    for (Pot& p : s.pots) {
+        if (uniform(5) < 3) {
+            p.onions = uniform(config_.onions_per_soup);
+        } else {
+            p.onions = config_.onions_per_soup;
+            p.ticks = uniform(2) == 0 || config_.cook_time < 2 ? config_.cook_time : 1 + uniform(config_.cook_time - 1);
+        }
+    }
+    for (const Pos p : layout_.tiles(Tile::Counter)) {
+        if (uniform(20) < 3) s.counter_items[layout_.index(p)] = item();
+    }
+    return s;
+}
+
 void Rules::interact(KitchenState& s, int chef, int pots_in_use, StepResult& result) const {
     Chef& c = s.chefs[static_cast<std::size_t>(chef)];
     const Pos target = neighbour(c.pos, c.dir);

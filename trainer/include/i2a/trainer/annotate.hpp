@@ -84,6 +84,12 @@ class SubtaskJudge {
     /// The sub-task completed at the last of `count` consecutive steps of one agent (`steps[count - 1]`), judged
     /// from the steps' recorded data; kNoSubtask when none was. `count` >= 1.
     virtual std::int32_t completed_at_end(const Step* steps, std::size_t count) const = 0;
+    /// Whether sub-task `subtask` is completed at the last of the `count` steps (what the evaluation asks for the
+    /// instructed sub-task). Several sub-tasks may complete at one step, of which completed_at_end names one; the
+    /// default asks completed_at_end, so an environment where that happens overrides this.
+    virtual bool completes(const Step* steps, std::size_t count, std::int32_t subtask) const {
+        return completed_at_end(steps, count) == subtask;
+    }
 };
 
 /// Labels a segment with the sub-task the environment judges complete at its end, phrased by one of its

@@ -21,6 +21,8 @@ struct KitchenConfig {
     std::uint32_t image_height = 0;
     std::uint64_t seed = 0;     ///< used by random_start (the rules are deterministic)
     bool random_start = false;  ///< start cells drawn with the seed (the original's random_start_pos)
+    bool random_items = false;  ///< Rules::random_items_start with the seed (cells, facings, held items, pots,
+                                ///< counters); takes precedence over random_start
     bool text_state = true;     ///< observations carry text_state()
     RulesConfig rules;          ///< cook time, rewards, shaping (rules.horizon is replaced by `horizon`)
 };

@@ -93,4 +93,12 @@ std::optional<FeatureView> decode_features(const std::vector<float>& features) n
 /// The map is one row per line.
 std::string text_state(const Rules& rules, const KitchenState& state, int chef);
 
+/// The same with a line after the partner's saying what chef `chef` did during the step that led to `state`
+/// (`events` are that step's events; the chef's own are listed, at most one per step):
+///   your last step: onion_from_dispenser onion at (0, 1)
+///   your last step: no event
+/// The kind and item are rules.hpp's to_string names. This is what KitchenEnvironment::observe writes, and what
+/// the training judge (training.hpp) reads back.
+std::string text_state(const Rules& rules, const KitchenState& state, int chef, const std::vector<Event>& events);
+
 }  // namespace i2a::kitchen

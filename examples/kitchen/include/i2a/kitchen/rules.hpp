@@ -181,6 +181,11 @@ class Rules {
     /// The original's random start (random_start_pos): both chefs on distinct floor cells drawn
     /// uniformly from all such pairs with `seed`, facing up; nothing else differs from start().
     KitchenState random_start(std::uint64_t seed) const;
+    /// A random mid-episode state drawn with `seed` (ours, not the original's; for training and evaluating
+    /// controllers on every sub-task): random_start's cells, a uniform facing, each chef holding nothing (40 %),
+    /// an onion, a dish or a soup (20 % each); each pot with 0, 1 or 2 onions (60 %) or full (40 %: ready half
+    /// the time, else 1..cook_time-1 ticks cooked); each counter holding an onion, a dish or a soup (15 %). t = 0.
+    KitchenState random_items_start(std::uint64_t seed) const;
     /// Applies one joint action. Precondition: !done(state) (otherwise the state is unchanged and
     /// the result empty).
     StepResult step(KitchenState& state, std::array<Move, 2> moves) const;
