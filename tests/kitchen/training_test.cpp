@@ -203,6 +203,44 @@ TEST(KitchenTraining, CompletedAtEndPrefersTheMoreSpecificSubtask) {
     EXPECT_EQ(judge->completed_at_end(steps.data() + 3, 3), static_cast<std::int32_t>(SubtaskId::PutOnCounter));
 }
 
+TEST(KitchenTraining, ApplicableSaysWhereAnInstructionMakesSense) {
+    const auto judge = make_kitchen_judge();
+    KitchenEnvironment env(KitchenConfig{});
+    env.reset(0);
+    i2a::msg::Observation o;
+    auto first = [&] {
+        env.observe(0, o);
+        tr::Step s;
+        s.text = o.text_state;
+        return s;
+    };
+    auto ok = [&](SubtaskId id) { return judge->applicable(first(), static_cast<std::int32_t>(id)); };
+    // The standard start: empty hands, an empty pot, nothing on the counters, facing up at (1, 2).
+    EXPECT_TRUE(ok(SubtaskId::PickupOnion));
+    EXPECT_TRUE(ok(SubtaskId::PickupDish));
+    EXPECT_TRUE(ok(SubtaskId::GotoPot));
+    EXPECT_TRUE(ok(SubtaskId::Wait));
+    EXPECT_FALSE(ok(SubtaskId::PutOnionInPot));
+    EXPECT_FALSE(ok(SubtaskId::ServeSoup));
+    EXPECT_FALSE(ok(SubtaskId::PickupSoup));
+    EXPECT_FALSE(ok(SubtaskId::PutOnCounter));
+    EXPECT_FALSE(ok(SubtaskId::PickupFromCounter));
+    // With an onion in hand, facing the onion dispenser from (1, 1).
+    env.step_moves({Move::Up, Move::Stay});
+    env.step_moves({Move::Left, Move::Stay});
+    env.step_moves({Move::Interact, Move::Stay});
+    EXPECT_TRUE(ok(SubtaskId::PutOnionInPot));
+    EXPECT_TRUE(ok(SubtaskId::PutOnCounter));
+    EXPECT_FALSE(ok(SubtaskId::PickupOnion));
+    EXPECT_FALSE(ok(SubtaskId::GotoOnionDispenser));
+    EXPECT_TRUE(ok(SubtaskId::GotoDishDispenser));
+    // The onion put down on counter (1, 0): something to pick up from a counter again.
+    env.step_moves({Move::Up, Move::Stay});
+    env.step_moves({Move::Interact, Move::Stay});
+    EXPECT_TRUE(ok(SubtaskId::PickupFromCounter));
+    EXPECT_FALSE(ok(SubtaskId::PickupSoup));
+}
+
 TEST(KitchenTraining, RandomItemsStartsAreSeededAndCoverHeldItemsPotsAndCounters) {
     const Rules rules(Layout::named("cramped_room"));
     std::size_t held_soup = 0, ready = 0, partial = 0, on_counters = 0;

@@ -61,8 +61,9 @@ namespace {
 void print_eval(const char* label, const EvalResult& r, std::ostream& log) {
     char line[256];
     std::snprintf(line, sizeof(line),
-                  "eval %s: %zu/%zu instructions followed (%.1f%%); condition reached %zu, stop fired %zu\n", label,
-                  r.successes, r.trials, 100.0 * r.accuracy(), r.completed, r.stopped);
+                  "eval %s: %zu/%zu instructions followed (%.1f%%); condition reached %zu, stop fired %zu; %zu starts "
+                  "skipped (instruction not applicable)\n",
+                  label, r.successes, r.trials, 100.0 * r.accuracy(), r.completed, r.stopped, r.skipped_starts);
     log << line;
     for (const auto& p : r.per_subtask) {
         if (p.trials == 0) continue;

@@ -49,13 +49,25 @@ EvalResult evaluate_instructions(agent::Environment& env, const SubtaskJudge& ju
     const bool discrete = info.actions.discrete > 0;
     std::vector<float> embedding(encoder.dim());
     double stop_steps = 0.0;
+    std::uint64_t next_seed = o.seed;
     for (std::size_t trial = 0; trial < o.instructions; ++trial) {
         const auto& [k, text] = items[trial % items.size()];
         const controller::EncodeResult er = encoder.encode(text, embedding.data());
         if (!er.ok()) throw Error("evaluation: encoder " + encoder.name() + " failed on '" + text + "': " + er.error);
         for (auto& sp : setpoints) sp = controller::Setpoint{};
         (void)controller::make_setpoint(trial + 1, embedding.data(), embedding.size(), setpoints[0]);
-        env.reset(o.seed + trial);
+        for (std::size_t tries = 0;; ++tries) {
+            env.reset(next_seed++);
+            env.observe(0, obs[0]);
+            Step first;
+            first.features = obs[0].features;
+            first.text = obs[0].text_state;
+            if (judge.applicable(first, vocab[k].id)) break;
+            ++r.skipped_starts;
+            if (tries >= 1000) {
+                throw Error("evaluation: no start of 1000 drawn where '" + vocab[k].name + "' is applicable");
+            }
+        }
         ctl.reset_all();
         std::vector<Step> steps;
         std::size_t completion = SIZE_MAX, stop = SIZE_MAX;

@@ -134,6 +134,42 @@ class KitchenJudge final : public trainer::SubtaskJudge {
         return trainer::kNoSubtask;
     }
 
+    bool applicable(const trainer::Step& first, std::int32_t subtask) const override {
+        std::string why;
+        const std::optional<StepText> st = parse_step_text(first.text, &why);
+        if (!st) throw Error("kitchen judge: the first step: " + why);
+        const Item held = st->me.held;
+        KitchenState s = rules_.start();
+        s.chefs[static_cast<std::size_t>(st->chef)] = st->me;
+        const auto counters = static_cast<int>(rules_.layout().tiles(Tile::Counter).size());
+        switch (static_cast<SubtaskId>(subtask)) {
+            case SubtaskId::PickupOnion:
+            case SubtaskId::PickupDish:
+                return held == Item::None;
+            case SubtaskId::PutOnionInPot:
+                return held == Item::Onion && st->pot_room;
+            case SubtaskId::PickupSoup:
+                return (held == Item::Dish && st->pot_ready) || (held == Item::None && st->soup_on_counter);
+            case SubtaskId::ServeSoup:
+                return held == Item::Soup;
+            case SubtaskId::PutOnCounter:
+                return held != Item::None && st->counter_items < counters;
+            case SubtaskId::PickupFromCounter:
+                return held == Item::None && st->counter_items > 0;
+            case SubtaskId::GotoOnionDispenser:
+                return !facing_tile(rules_, s, st->chef, Tile::OnionDispenser);
+            case SubtaskId::GotoDishDispenser:
+                return !facing_tile(rules_, s, st->chef, Tile::DishDispenser);
+            case SubtaskId::GotoPot:
+                return !facing_tile(rules_, s, st->chef, Tile::Pot);
+            case SubtaskId::GotoServing:
+                return !facing_tile(rules_, s, st->chef, Tile::Serving);
+            case SubtaskId::Wait:
+                return true;
+        }
+        return false;
+    }
+
     bool completes(const trainer::Step* steps, std::size_t count, std::int32_t subtask) const override {
         if (count < 2 || subtask < 0 || subtask >= static_cast<std::int32_t>(subtask_count)) return false;
         const auto [log, chef] = rebuild(steps, count);
@@ -214,6 +250,18 @@ std::optional<StepText> parse_step_text(std::string_view text, std::string* erro
         if (starts_with(line, "you (chef ")) {
             if (!read_you(line, st)) return fail("malformed line '" + std::string(line) + "'");
             you = true;
+        } else if (starts_with(line, "pot (")) {
+            const std::size_t colon = line.find("): ");
+            if (colon == std::string_view::npos) return fail("malformed line '" + std::string(line) + "'");
+            const std::string_view what = line.substr(colon + 3);
+            st.pot_ready = st.pot_ready || what == "soup ready";
+            st.pot_room = st.pot_room || what == "empty" || what.find(" onions") != std::string_view::npos;
+        } else if (starts_with(line, "counters: ")) {
+            const std::string_view what = line.substr(10);
+            if (what != "nothing") {
+                for (std::size_t at = 0; (at = what.find('(', at)) != std::string_view::npos; ++at) ++st.counter_items;
+                st.soup_on_counter = what.find(") soup") != std::string_view::npos;
+            }
         } else if (starts_with(line, "your last step: ")) {
             if (!you) return fail("'your last step' before the 'you' line");
             if (!read_events(line.substr(16), st)) return fail("malformed line '" + std::string(line) + "'");

@@ -90,6 +90,13 @@ class SubtaskJudge {
     virtual bool completes(const Step* steps, std::size_t count, std::int32_t subtask) const {
         return completed_at_end(steps, count) == subtask;
     }
+    /// Whether instructing `subtask` makes sense in the state of step `first` (the evaluation draws another start
+    /// when it does not, as a planner would not ask for it there). The default: always.
+    virtual bool applicable(const Step& first, std::int32_t subtask) const {
+        (void)first;
+        (void)subtask;
+        return true;
+    }
 };
 
 /// Labels a segment with the sub-task the environment judges complete at its end, phrased by one of its

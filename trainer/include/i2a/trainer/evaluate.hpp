@@ -17,7 +17,9 @@ namespace i2a::trainer {
 
 struct EvalOptions {
     std::size_t instructions = 200;  ///< trials, each a fresh episode and one instruction for agent 0
-    std::uint64_t seed = 1000003;    ///< environment seeds seed, seed + 1, ... (keep apart from training seeds)
+    /// Environment seeds seed, seed + 1, ..., one per episode started (an episode whose first step the judge finds
+    /// the instruction not applicable to is skipped and counted). Apart from training's seeds, seed x 1000003 + k.
+    std::uint64_t seed = std::uint64_t{1} << 40;
     bool held_out = true;            ///< use the vocabulary's held-out phrasings (false: its training phrasings)
     std::size_t max_steps = 40;      ///< steps an instruction may take
     std::size_t tolerance = 2;       ///< |stop step - completion step| allowed
@@ -35,6 +37,7 @@ struct EvalResult {
     std::size_t completed = 0;   ///< the condition held at some step (stop or not)
     std::size_t stopped = 0;     ///< the stop head fired
     double mean_steps_to_stop = 0.0;
+    std::size_t skipped_starts = 0;  ///< episodes drawn and not used: the instruction was not applicable there
     double accuracy() const noexcept { return trials ? static_cast<double>(successes) / trials : 0.0; }
     /// Per sub-task: (name, trials, successes).
     struct PerSubtask {

@@ -33,6 +33,10 @@ struct StepText {
     int chef = 0;
     Chef me;                    ///< cell, facing and held item after the step
     std::vector<Event> events;  ///< the chef's events of the step that led here (Event::step left 0)
+    bool pot_ready = false;     ///< some pot holds a ready soup
+    bool pot_room = false;      ///< some pot takes another onion (fewer than the soup needs)
+    int counter_items = 0;      ///< items lying on counters
+    bool soup_on_counter = false;
 };
 
 /// Parses a text state written by text_state(rules, state, chef, events). Returns nullopt, with the reason in
@@ -43,7 +47,12 @@ std::optional<StepText> parse_step_text(std::string_view text, std::string* erro
 /// actions taken on steps[0..n-2]; what was done before steps[0] does not count) and returns the sub-task whose
 /// first completion is at the last step; when several are, the first in this order: serve_soup, pickup_soup,
 /// put_onion_in_pot, pickup_from_counter, put_on_counter, pickup_dish, pickup_onion, the goto entries, wait.
-/// completes(steps, n, id) asks the same for one sub-task. Both throw i2a::Error naming the step whose text
+/// completes(steps, n, id) asks the same for one sub-task. applicable(first, id) says whether the sub-task's last
+/// action could be taken from the state of `first` after walking there: pickup_onion, pickup_dish with empty
+/// hands; put_onion_in_pot holding an onion with a pot that takes it; pickup_soup holding a dish with a ready
+/// pot, or empty-handed with a soup on a counter; serve_soup holding a soup; put_on_counter holding something
+/// with a counter free; pickup_from_counter empty-handed with an item on a counter; a goto entry when not
+/// already facing such a tile; wait always. Both throw i2a::Error naming the step whose text
 /// cannot be read. Throws i2a::ConfigError (key `layout`) for an unknown layout.
 std::unique_ptr<trainer::SubtaskJudge> make_kitchen_judge(const std::string& layout = "cramped_room");
 
