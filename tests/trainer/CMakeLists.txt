@@ -16,8 +16,16 @@ if(I2A_HAVE_TORCH)
     SOURCES smoke_test.cpp
     LIBRARIES i2a::trainer TIMEOUT 300)
 
+  i2a_add_test(trainer_kitchen_smoke_tests LABEL integration
+    SOURCES kitchen_smoke_test.cpp
+    LIBRARIES i2a::trainer i2a::kitchen TIMEOUT 300)
+
   # Not a test: a program that trains on the grid and prints the figures trainer/README.md quotes.
   add_executable(i2a_grid_train grid_train_main.cpp)
   target_link_libraries(i2a_grid_train PRIVATE i2a::trainer)
   i2a_target_warnings(i2a_grid_train)
+  # Not a test either: trains and evaluates the kitchen controller (examples/kitchen/README.md has the command).
+  add_executable(i2a_kitchen_train kitchen_train_main.cpp)
+  target_link_libraries(i2a_kitchen_train PRIVATE i2a::trainer i2a::kitchen)
+  i2a_target_warnings(i2a_kitchen_train)
 endif()

@@ -9,25 +9,13 @@
 #include "grid_env.hpp"
 #include "i2a/controller/controller.hpp"
 #include "i2a/trainer/train_command.hpp"
+#include "smoke_support.hpp"
 #include "test_support.hpp"
 
 namespace i2a::trainer {
 namespace {
 
-TrainCommandOptions small_run(const std::string& dir) {
-    TrainCommandOptions o;
-    o.out_dir = dir;
-    o.preset = "tiny";
-    o.prefill_episodes = 16;
-    o.episodes_per_round = 4;
-    o.config.batch = 8;
-    o.config.sequence = 16;
-    o.config.imagine_starts = 64;
-    o.eval.instructions = 30;
-    o.log_every = 0;
-    o.curves_png = true;
-    return o;
-}
+using test::small_run;
 
 TEST(TrainerSmoke, EveryLossTermFallsAndTheExportRunsInTheController) {
     const std::string dir = test::temp_path("smoke");
@@ -45,17 +33,7 @@ TEST(TrainerSmoke, EveryLossTermFallsAndTheExportRunsInTheController) {
     std::printf("%s", log.str().c_str());
     ASSERT_TRUE(r.ok()) << r.error;
     ASSERT_EQ(r.history.rows.size(), 240u);
-    // The first and the last 30 updates of each term: each must have fallen.
-    const std::size_t n = r.history.rows.size(), w = 30;
-    for (const char* term : {"recon", "reward", "cont", "dyn", "rep", "bc", "stop", "value", "total"}) {
-        const double first = r.history.mean(term, 0, w), last = r.history.mean(term, n - w, n);
-        std::printf("%-8s first %8.4f last %8.4f\n", term, first, last);
-        EXPECT_LT(last, first) << term;
-    }
-    // The actor loss is a policy gradient (its value is not a fit); its effect is the imagined return rising.
-    const double ret0 = r.history.mean("return", 0, w), ret1 = r.history.mean("return", n - w, n);
-    std::printf("%-8s first %8.4f last %8.4f\n", "return", ret0, ret1);
-    EXPECT_GT(ret1, ret0);
+    test::expect_every_term_falls(r.history, 30);
     // The export is what the Eigen controller runs, with the encoder recorded.
     const controller::HyperParams hp = model_for("tiny", env.info());
     const auto weights = controller::Weights::load(r.weights, hp);

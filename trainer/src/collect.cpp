@@ -2,6 +2,7 @@
 #include "i2a/trainer/collect.hpp"
 
 #include <chrono>
+#include <random>
 
 #include "i2a/core/error.hpp"
 
@@ -61,6 +62,25 @@ void to_message(const controller::Action& action, bool has_discrete, msg::Action
 InProcessCollector::InProcessCollector(agent::Environment& env, const CollectOptions& options)
     : env_(env), options_(options) {
     if (options_.max_steps == 0) throw ConfigError("", 0, "max_steps", "must be at least 1");
+    if (!(options_.instructed_share >= 0.0 && options_.instructed_share <= 1.0)) {
+        throw ConfigError("", 0, "instructed_share", "must be in [0, 1]");
+    }
+    if (options_.instructed_share > 0.0) {
+        if (options_.instructions.empty() || options_.encoder == nullptr) {
+            throw ConfigError("", 0, "instructions", "instructed collection needs instructions and an encoder");
+        }
+        if (options_.instruction_steps == 0) throw ConfigError("", 0, "instruction_steps", "must be at least 1");
+        embeddings_.resize(options_.instructions.size() * options_.encoder->dim());
+        for (std::size_t k = 0; k < options_.instructions.size(); ++k) {
+            const auto r = options_.encoder->encode(options_.instructions[k],
+                                                    embeddings_.data() + k * options_.encoder->dim());
+            if (!r.ok()) {
+                throw ConfigError("", 0, "instructions",
+                                  "encoder " + options_.encoder->name() + " failed on '" + options_.instructions[k] +
+                                      "': " + r.error);
+            }
+        }
+    }
 }
 
 CollectStats InProcessCollector::collect(const std::string& weights_path, const controller::HyperParams& hp,
@@ -79,10 +99,26 @@ CollectStats InProcessCollector::collect(const std::string& weights_path, const 
     std::vector<msg::Observation> obs(n);
     std::vector<controller::Observation> views(n);
     std::vector<controller::Setpoint> setpoints(n);  // inactive: rollouts run on the null embedding (paper)
+    CollectStats stats;
+    const std::size_t dim = options_.encoder != nullptr ? options_.encoder->dim() : 0;
+    if (options_.instructed_share > 0.0 && dim != static_cast<std::size_t>(hp.embed_dim)) {
+        throw ConfigError("", 0, "embed_dim",
+                          "the collector's encoder makes " + std::to_string(dim) + "-float embeddings, the model reads " +
+                              std::to_string(hp.embed_dim));
+    }
+    std::mt19937_64 rng(seed * 0x2545f4914f6cdd1dULL + 7);
+    std::vector<char> instructed(n, 0);
+    std::vector<std::size_t> since(n, 0);
+    std::uint64_t next_id = 1;
+    auto instruct = [&](std::size_t i) {
+        const std::size_t k = std::uniform_int_distribution<std::size_t>(0, options_.instructions.size() - 1)(rng);
+        (void)controller::make_setpoint(next_id++, embeddings_.data() + k * dim, dim, setpoints[i]);
+        since[i] = 0;
+        ++stats.instructions;
+    };
     std::vector<controller::StepResult> results(n);
     std::vector<msg::Action> actions(n);
     const bool discrete = info.actions.discrete > 0;
-    CollectStats stats;
     double returns = 0.0;
     for (std::size_t ep = 0; ep < episodes; ++ep) {
         Episode e;
@@ -91,6 +127,12 @@ CollectStats InProcessCollector::collect(const std::string& weights_path, const 
         for (std::size_t i = 0; i < n; ++i) e.tracks[i].agent = static_cast<std::uint32_t>(i);
         env_.reset(e.seed);
         ctl.reset_all();
+        for (std::size_t i = 0; i < n; ++i) {
+            setpoints[i] = controller::Setpoint{};
+            instructed[i] = options_.instructed_share > 0.0 &&
+                            std::uniform_real_distribution<double>(0.0, 1.0)(rng) < options_.instructed_share;
+            if (instructed[i]) instruct(i);
+        }
         for (std::size_t t = 0;; ++t) {
             for (std::size_t i = 0; i < n; ++i) {
                 env_.observe(i, obs[i]);
@@ -121,6 +163,9 @@ CollectStats InProcessCollector::collect(const std::string& weights_path, const 
             }
             stats.steps += n;
             if (end) break;
+            for (std::size_t i = 0; i < n; ++i) {
+                if (instructed[i] && (results[i].stopped || ++since[i] >= options_.instruction_steps)) instruct(i);
+            }
             env_.step(actions);
         }
         out.push_back(std::move(e));

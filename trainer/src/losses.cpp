@@ -168,7 +168,10 @@ torch::Tensor objective(const TorchModel& m, const Batch& b, const TrainConfig& 
     const torch::Tensor f = torch::cat({h, z, ehat_all}, -1);
     const Policy pol = policy(m, f);
     const torch::Tensor cont_actions = K > 0 ? b.action.narrow(-1, A, K) : torch::Tensor();
-    const torch::Tensor bc_w = b.labelled.to(torch::kFloat32) * mask;
+    // The action taken on a segment's last step comes after its instruction was complete (step t shows the result
+    // of a_{t-1}), so by default it is not cloned.
+    const torch::Tensor bc_w =
+        b.labelled.to(torch::kFloat32) * mask * (c.bc_last_step ? torch::ones_like(b.complete) : 1.0 - b.complete);
     const torch::Tensor bc = wmean(-log_prob(pol, b.discrete, cont_actions), bc_w);
     const torch::Tensor stop = wmean(
         torch::binary_cross_entropy_with_logits(m.stop_logit(f), b.complete, {}, {}, at::Reduction::None), mask);

@@ -90,7 +90,16 @@ TrainReport train(const TrainCommandOptions& o, const CommandInputs& inputs, std
         std::unique_ptr<controller::LanguageEncoder> own;
         controller::LanguageEncoder& enc = encoder_for(inputs, static_cast<std::size_t>(hp.embed_dim), own);
         const auto annotator = make_annotator(o.annotator, inputs, info.actions.names, o.annotate.max_length);
-        InProcessCollector in_process(env, o.collect);
+        CollectOptions copt = o.collect;
+        if (copt.instructed_share > 0.0) {
+            if (copt.instructions.empty() && inputs.judge != nullptr) {
+                for (const Subtask& t : inputs.judge->vocabulary()) {
+                    copt.instructions.insert(copt.instructions.end(), t.phrasings.begin(), t.phrasings.end());
+                }
+            }
+            if (copt.encoder == nullptr) copt.encoder = &enc;
+        }
+        InProcessCollector in_process(env, copt);
         Collector& col = collector != nullptr ? *collector : in_process;
 
         std::error_code ec;
@@ -135,7 +144,9 @@ TrainReport train(const TrainCommandOptions& o, const CommandInputs& inputs, std
             }());
             rep.collect_seconds += since(t);
             log << "round " << round + 1 << ": collected " << cs.episodes << " episodes (" << cs.steps
-                << " steps, mean return " << cs.mean_return << ") in " << cs.seconds << " s; annotated "
+                << " steps, mean return " << cs.mean_return
+                << (cs.instructions > 0 ? ", " + std::to_string(cs.instructions) + " instructions given" : std::string())
+                << ") in " << cs.seconds << " s; annotated "
                 << as.segments << " segments (" << as.labelled_steps << " steps); store " << store.size()
                 << " episodes, " << store.labelled_steps() << "/" << store.total_steps() << " steps labelled\n";
             t = Clock::now();

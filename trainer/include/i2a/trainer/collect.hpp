@@ -22,6 +22,7 @@ struct CollectStats {
     std::size_t steps = 0;          ///< agent-steps recorded
     double mean_return = 0.0;       ///< mean over tracks of the summed reward
     double seconds = 0.0;           ///< wall time
+    std::size_t instructions = 0;   ///< instructions given during instructed collection
 };
 
 /// Runs the controller exported at a weights path and returns its episodes. Implementations say their
@@ -41,6 +42,15 @@ struct CollectOptions {
     float temperature = 1.0f;
     std::size_t max_steps = 1000;  ///< an episode is cut here when the environment does not end it sooner
     std::uint32_t image_channels = 0;  ///< channels of raw images (the EnvironmentInfo does not carry them)
+    /// Goal-conditioned collection (not the paper's, which collects on the null embedding): the share of agent
+    /// episodes that run with an instruction drawn uniformly from `instructions`, a new one after the stop head
+    /// fires or `instruction_steps` steps. The recorded steps carry no trace of it: labels still come from
+    /// annotation after the fact. 0 (the default) collects on the null embedding only.
+    double instructed_share = 0.0;
+    std::vector<std::string> instructions;
+    std::size_t instruction_steps = 20;
+    /// Embeds `instructions` (must outlive the collector; needed when instructed_share > 0).
+    controller::LanguageEncoder* encoder = nullptr;
 };
 
 /// The Eigen controller against an Environment, in the calling thread, one controller for every agent of the
@@ -54,6 +64,7 @@ class InProcessCollector final : public Collector {
   private:
     agent::Environment& env_;
     CollectOptions options_;
+    std::vector<float> embeddings_;  // of options_.instructions, one row each
 };
 
 /// The store dimensions of an environment's observations and actions (embed_dim from the model).

@@ -46,6 +46,9 @@ struct TrainConfig {
     double actor_scale = 1.0;      ///< lambda_A
     double value_scale = 1.0;      ///< lambda_V
     double bc_scale = 1.0;         ///< lambda_BC
+    /// Also clone the action of a segment's last step (complete = 1), which is taken after the instruction was
+    /// already complete: step t holds o_t, the result of a_{t-1}. Off by default.
+    bool bc_last_step = false;
     double stop_scale = 1.0;
     double entropy = 3e-4;         ///< actor entropy scale eta (DreamerV3)
     double return_decay = 0.99;    ///< EMA of the 5th-95th return percentile range (DreamerV3)
