@@ -29,3 +29,6 @@ i2a_add_vendor_test(kitchen_scenario_tests LABEL integration TIMEOUT 180
 target_include_directories(kitchen_scenario_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/agent
   ${PROJECT_SOURCE_DIR}/tests/planner_gateway)
 target_compile_definitions(kitchen_scenario_tests PRIVATE I2A_KITCHEN_EXAMPLES="${PROJECT_SOURCE_DIR}/examples/kitchen")
+
+# The trainer's judge of the kitchen (training.hpp) over real episodes.
+i2a_add_test(kitchen_training_tests LABEL unit SOURCES training_test.cpp LIBRARIES i2a::kitchen i2a::replay)
