@@ -244,9 +244,11 @@ TEST(Runtime, ALateJoiningAgentGetsTheInstructionInForce) {
     ASSERT_TRUE(eventually([&] { return agent.metrics().instructions_received == 1; }));
     ASSERT_TRUE(act.wait_for_matched(1, 20s));
     ASSERT_TRUE(eventually([&] { return obs.counters().matched >= 2; }));
-    o.step = 1;
+    // A new step on every try: the agent acts once per step, and its first action may go out before
+    // its action writer has matched this reader (matched above from the reader's side only).
     std::optional<msg::Action> got;
     ASSERT_TRUE(eventually([&] {
+        ++o.step;
         (void)obs.write(o);
         while (auto a = act.take_one()) {
             if (a->agent_id == "late") got = a;
