@@ -19,7 +19,9 @@ namespace i2a::trainer {
 namespace {
 
 constexpr char kMagic[8] = {'I', '2', 'A', 'R', 'E', 'P', 'L', 'Y'};
-constexpr std::uint32_t kVersion = 1;
+// Version 2 added each step's stamp; version 1 files are still read (their stamps are 0).
+constexpr std::uint32_t kVersion = 2;
+constexpr std::uint32_t kOldestVersion = 1;
 constexpr std::uint32_t kEpisodeTag = 0x53495045;  // "EPIS"
 // Records beyond this are a corrupt length field, not an episode (a 1024-step episode of 64x64 RGB is 12 MiB).
 constexpr std::uint64_t kMaxRecordBytes = 1ull << 32;
@@ -130,6 +132,7 @@ std::vector<unsigned char> episode_bytes(const Episode& e, const ReplayDims& d) 
         o.put(static_cast<std::uint8_t>(t.annotated ? 1 : 0));
         o.put(static_cast<std::uint32_t>(t.steps.size()));
         for (const Step& s : t.steps) {
+            o.put(s.stamp_ns);
             o.put_bytes(s.features.data(), s.features.size() * 4);
             o.put_bytes(s.image.data(), s.image.size());
             o.put(s.discrete);
@@ -157,14 +160,14 @@ std::vector<unsigned char> episode_bytes(const Episode& e, const ReplayDims& d) 
     return rec.bytes;
 }
 
-ReplayDims parse_header(In& in, const std::string& path, const ReplayDims* expected) {
+ReplayDims parse_header(In& in, const std::string& path, const ReplayDims* expected, std::uint32_t& version) {
     in.need(8, "header (magic)");
     if (std::memcmp(in.here(), kMagic, 8) != 0) in.fail("not an i2a replay file (magic is not I2AREPLY)");
     in.skip(8);
-    const auto version = in.get<std::uint32_t>("header (version)");
-    if (version != kVersion) {
-        in.fail("format version " + std::to_string(version) + " is not supported (this reader reads version " +
-                std::to_string(kVersion) + ")");
+    version = in.get<std::uint32_t>("header (version)");
+    if (version < kOldestVersion || version > kVersion) {
+        in.fail("format version " + std::to_string(version) + " is not supported (this reader reads versions " +
+                std::to_string(kOldestVersion) + " to " + std::to_string(kVersion) + ")");
     }
     ReplayDims d;
     std::uint32_t* fields[] = {&d.obs_dim,          &d.image_width,        &d.image_height, &d.image_channels,
@@ -187,7 +190,7 @@ ReplayDims parse_header(In& in, const std::string& path, const ReplayDims* expec
     return d;
 }
 
-Episode parse_episode(In& in, const std::string& path, const ReplayDims& d) {
+Episode parse_episode(In& in, const std::string& path, const ReplayDims& d, std::uint32_t version) {
     const std::size_t start = in.pos();
     const auto tag = in.get<std::uint32_t>("episode tag");
     if (tag != kEpisodeTag) in.fail("expected an episode record (tag EPIS), found another value: corrupt file");
@@ -207,12 +210,15 @@ Episode parse_episode(In& in, const std::string& path, const ReplayDims& d) {
         t.agent = r.get<std::uint32_t>("track agent");
         t.annotated = r.get<std::uint8_t>("track flags") != 0;
         const auto steps = r.get<std::uint32_t>("step count");
-        const std::size_t min_step = static_cast<std::size_t>(d.obs_dim + d.continuous_actions) * 4 + d.image_bytes() + 4 + 8 + 1 + 4 + 8;
+        const std::size_t stamp_bytes = version >= 2 ? 8 : 0;
+        const std::size_t min_step =
+            static_cast<std::size_t>(d.obs_dim + d.continuous_actions) * 4 + d.image_bytes() + 4 + 8 + 1 + 4 + 8 + stamp_bytes;
         if (static_cast<std::size_t>(steps) * min_step > r.left()) {
             r.fail("step count " + std::to_string(steps) + " does not fit in the record (truncated or corrupt)");
         }
         t.steps.resize(steps);
         for (Step& s : t.steps) {
+            if (version >= 2) s.stamp_ns = r.get<std::int64_t>("stamp");
             r.get_floats(s.features, d.obs_dim, "features");
             r.need(d.image_bytes(), "image");
             s.image.assign(r.here(), r.here() + d.image_bytes());
@@ -387,10 +393,11 @@ void ReplayStore::save(const std::string& path) const {
 ReplayStore ReplayStore::load(const std::string& path, std::size_t capacity, const ReplayDims* expected) {
     const auto bytes = read_all(path);
     In in(path, bytes.data(), bytes.size(), 0);
-    const ReplayDims d = parse_header(in, path, expected);
+    std::uint32_t version = 0;
+    const ReplayDims d = parse_header(in, path, expected, version);
     ReplayStore store(d, capacity);
     while (in.left() > 0) {
-        Episode e = parse_episode(in, path, d);
+        Episode e = parse_episode(in, path, d, version);
         validate_episode(e, d, path);
         store.add(std::move(e));
     }
@@ -407,8 +414,17 @@ ReplayWriter::ReplayWriter(const std::string& path, const ReplayDims& dims) : pa
     const bool exists = probe.good() && probe.peek() != std::ifstream::traits_type::eof();
     probe.close();
     if (exists) {
-        // Every record must be whole before anything is appended after it.
+        // Every record must be whole before anything is appended after it, and of this writer's version.
         (void)ReplayStore::load(path, static_cast<std::size_t>(-1), &dims_);
+        std::ifstream head(path, std::ios::binary);
+        char bytes[12] = {};
+        head.read(bytes, sizeof(bytes));
+        std::uint32_t version = 0;
+        std::memcpy(&version, bytes + 8, 4);
+        if (version != kVersion) {
+            throw Error(path + ": format version " + std::to_string(version) + " cannot be appended to (this writer "
+                        "writes version " + std::to_string(kVersion) + "; load and save the store to convert it)");
+        }
     }
     auto f = std::make_unique<File>();
     f->out.open(path, std::ios::binary | std::ios::app);

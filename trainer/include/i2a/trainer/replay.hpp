@@ -56,6 +56,9 @@ struct Step {
     std::int32_t subtask = kNoSubtask;  ///< sub-task id of the label (annotation), or kNoSubtask
     std::string text;  ///< the environment's text for o_t (its text_state: events, a textual state), may be empty
     float p_stop = 0.0f;  ///< the controller's stop probability when the step was recorded
+    /// When o_t was observed (the observation's stamp, ns since the Unix epoch); 0 when unknown (in-process
+    /// collection, version 1 files). Replay paces itself by it.
+    std::int64_t stamp_ns = 0;
 };
 
 /// One agent's steps of one episode.
