@@ -31,6 +31,7 @@ i2a_target_warnings(i2a_planner)
 set_target_properties(i2a_planner PROPERTIES EXPORT_NAME planner)
 
 add_library(i2a_planner_openai
+  src/embeddings_encoder.cpp
   src/endpoint_check.cpp
   src/http_client.cpp
   src/image_encoding.cpp
@@ -40,7 +41,7 @@ add_library(i2a::planner_openai ALIAS i2a_planner_openai)
 target_include_directories(i2a_planner_openai PUBLIC ${planner_public_include} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_include_directories(i2a_planner_openai SYSTEM PRIVATE ${I2A_OPENCV_INCLUDE_DIR})
 target_link_libraries(i2a_planner_openai
-  PUBLIC i2a_planner
+  PUBLIC i2a_planner i2a_controller
   PRIVATE CURL::libcurl nlohmann_json::nlohmann_json ${I2A_OPENCV_LIBRARIES})
 i2a_target_warnings(i2a_planner_openai)
 set_target_properties(i2a_planner_openai PROPERTIES EXPORT_NAME planner_openai)

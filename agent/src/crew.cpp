@@ -7,7 +7,9 @@
 #include <set>
 
 #include "control_group.hpp"
+#include "i2a/controller/weights.hpp"
 #include "i2a/core/error.hpp"
+#include "i2a/planner_gateway/embeddings_encoder.hpp"
 #include "qos_defaults.hpp"
 
 namespace i2a::agent {
@@ -43,7 +45,20 @@ void build_member(Member& m) {
     m.status.emplace(m.participant->create_writer<msg::AgentStatus>(cfg.qos.for_topic(MessageKind::Status)));
     if (cfg.controller.kind == ControllerSpec::Kind::Learned) {
         m.dds.embed_dim = static_cast<std::size_t>(cfg.controller.learned.hparams.embed_dim);
-        m.dds.encoder = std::make_unique<controller::HashingEncoder>(m.dds.embed_dim);
+        const controller::ControllerConfig& cc = cfg.controller.learned;
+        m.dds.encoder = planner::make_language_encoder(cc.encoder, m.dds.embed_dim);
+        // Weights trained with one encoder only understand its embeddings: refuse another before anything runs.
+        if (!cc.weights_path.empty()) {
+            try {
+                controller::check_encoder(controller::Weights::load(cc.weights_path, cc.hparams), *m.dds.encoder,
+                                          cc.weights_path);
+            } catch (const ConfigError&) {
+                throw;
+            } catch (const Error& e) {
+                throw ConfigError(cc.encoder.source_file, cc.encoder.line, "agents." + cfg.id + ".controller.encoder",
+                                  e.what());
+            }
+        }
     }
     if (cfg.gateway) {
         if (!cfg.make_planner) throw ConfigError("", 0, "agents." + cfg.id + ".planner", "no planner to run");

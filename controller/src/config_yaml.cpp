@@ -1,5 +1,6 @@
 // The one YAML parser of the controller: the `controller:` section.
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <optional>
@@ -38,7 +39,35 @@ void validate_at(const yaml::Node& c, const HyperParams& hp) {
 void apply_section(const yaml::Node& c, ControllerConfig& cfg, const std::filesystem::path& base_dir) {
     c.expect_keys({"kind", "preset", "sizes", "observation", "actions", "weights", "init_seed", "precision",
                    "temperature", "stop_threshold", "strict", "greedy", "latent_mode", "noop_action", "value", "seed",
-                   "simd"});
+                   "simd", "encoder"});
+    if (const auto e = c["encoder"]; e.defined()) {
+        e.expect_keys({"kind", "base_url", "model", "dim", "normalise", "timeout", "api_key_env"});
+        EncoderSpec& spec = cfg.encoder;
+        spec.source_file = e.file();
+        spec.line = e.line();
+        if (e["kind"].defined()) spec.kind = e["kind"].as_choice({"hashing", "openai"}) == 0 ? "hashing" : "openai";
+        if (e["base_url"].defined()) spec.base_url = e["base_url"].as_string();
+        if (e["model"].defined()) spec.model = e["model"].as_string();
+        if (e["dim"].defined()) spec.dim = static_cast<int>(e["dim"].as_int(1, 65536));
+        if (e["normalise"].defined()) spec.normalise = e["normalise"].as_bool();
+        if (const auto t = e["timeout"]; t.defined()) {
+            const auto d = t.as_duration();
+            if (!d || d->count() <= 0) t.fail("must be a positive duration such as 5s");
+            spec.timeout_ms = static_cast<int>(std::max<long long>(1, std::chrono::duration_cast<std::chrono::milliseconds>(*d).count()));
+        }
+        if (e["api_key_env"].defined()) spec.api_key_env = e["api_key_env"].as_string();
+        if (spec.kind == "openai") {
+            for (const char* k : {"base_url", "model"}) {
+                if (!e[k].defined() || e[k].as_string().empty()) e.fail(std::string("the openai encoder needs '") + k + "'");
+            }
+            const std::string& u = spec.base_url;
+            if (u.rfind("http://", 0) != 0 && u.rfind("https://", 0) != 0) e["base_url"].fail("must start with http:// or https://");
+        } else {
+            for (const char* k : {"base_url", "model", "api_key_env", "timeout"}) {
+                if (e[k].defined()) e[k].fail("only the openai encoder takes it");
+            }
+        }
+    }
     if (c["kind"].defined()) (void)c["kind"].as_choice({"learned", "scripted"});
     // The preset the image encoder's default depth comes from (kept through `sizes` overrides).
     std::string base_preset = cfg.preset;

@@ -17,6 +17,14 @@
 //     noop_action: 0
 //     value: false               # also compute the value head
 //     seed: 1                    # sampling seed
+//     encoder:                   # what embeds the instruction text (default: the built-in hashing encoder)
+//       kind: openai             # hashing | openai (POST <base_url>/embeddings)
+//       base_url: http://127.0.0.1:8000/v1
+//       model: all-MiniLM-L6-v2
+//       dim: 384                 # default: the model's embed_dim (must equal it)
+//       normalise: true          # L2-normalise what the server returns (identity normalisation "l2", else "none")
+//       timeout: 5s
+//       api_key_env: EMBEDDINGS_API_KEY   # optional: the NAME of the variable holding the key
 #pragma once
 
 #include <cstdint>
@@ -28,6 +36,20 @@
 
 namespace i2a::controller {
 
+/// Which encoder turns instruction text into the embedding (the `encoder:` key). Plain data; the planner
+/// gateway's make_language_encoder builds it (the openai kind needs its HTTP client).
+struct EncoderSpec {
+    std::string kind = "hashing";  ///< "hashing" or "openai"
+    std::string base_url;          ///< openai: e.g. "http://127.0.0.1:8000/v1"; POST <base_url>/embeddings
+    std::string model;             ///< openai: the model name sent and recorded in the identity
+    int dim = 0;                   ///< 0: the model's embed_dim
+    bool normalise = true;         ///< openai: L2-normalise the returned vector
+    int timeout_ms = 5000;         ///< openai: per request
+    std::string api_key_env;       ///< openai: the environment variable holding a bearer token (empty: none)
+    std::string source_file;       ///< where it was read, for errors
+    int line = 0;
+};
+
 /// Everything needed to build a controller, as read from YAML. Plain data.
 struct ControllerConfig {
     HyperParams hparams = hparams_preset("tiny");
@@ -36,6 +58,7 @@ struct ControllerConfig {
     std::uint64_t init_seed = 1;
     ModelOptions model{};
     ControllerOptions options{};
+    EncoderSpec encoder{};
 };
 
 /// Reads the `controller:` section of the YAML file at `path` and, when `agent_id` is given, that agent's
