@@ -36,11 +36,16 @@ add_executable(i2a
   cli/plots.cpp
   cli/run_commands.cpp
   cli/security_commands.cpp
+  cli/train_commands.cpp
+  cli/training_envs.cpp
   cli/transport_commands.cpp)
 target_include_directories(i2a PRIVATE cli)
 target_include_directories(i2a SYSTEM PRIVATE ${I2A_OPENCV_INCLUDE_DIR})
 target_link_libraries(i2a PRIVATE i2a::agent i2a::middleware i2a::planner_gateway i2a::kitchen i2a::coop_switches
-  i2a_bench_transport i2a_bench_controller i2a_bench_agent CLI11::CLI11 nlohmann_json::nlohmann_json
+  i2a_bench_transport i2a_bench_controller i2a_bench_agent i2a::replay CLI11::CLI11 nlohmann_json::nlohmann_json
   ${I2A_OPENCV_LIBRARIES})
+# `i2a train` when the trainer is built (libtorch found); it says so when it is not.
+target_link_libraries(i2a PRIVATE $<$<TARGET_EXISTS:i2a_trainer>:i2a_trainer>)
+target_compile_definitions(i2a PRIVATE $<$<TARGET_EXISTS:i2a_trainer>:I2A_HAVE_TORCH=1>)
 i2a_target_warnings(i2a)
 install(TARGETS i2a)

@@ -7,11 +7,13 @@ add_library(i2a_replay
   src/collect.cpp
   src/commands.cpp
   src/evaluate.cpp
+  src/instruction_set.cpp
+  src/record.cpp
   src/replay.cpp)
 add_library(i2a::replay ALIAS i2a_replay)
 target_include_directories(i2a_replay PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(i2a_replay PUBLIC i2a_core i2a_controller i2a_agent)
+target_link_libraries(i2a_replay PUBLIC i2a_core i2a_controller i2a_agent i2a_middleware PRIVATE i2a_yaml)
 i2a_target_warnings(i2a_replay)
 set_target_properties(i2a_replay PROPERTIES EXPORT_NAME replay)
 install(TARGETS i2a_replay EXPORT i2aTargets)

@@ -30,6 +30,9 @@ struct TransportFlags {
 
 using Action = std::function<int()>;
 
+/// Runs `body`; a configuration error exits 2, a DDS refusal 3 (one line on stderr). Other errors reach main (1).
+int guarded(const std::function<int()>& body);
+
 /// ping, pong, echo, and bench transport / raw-pong.
 void add_transport_commands(CLI::App& app, CLI::App& bench, Action& action);
 /// planner, doctor planner.
@@ -42,5 +45,7 @@ CLI::App* add_env_commands(CLI::App& app, Action& action);
 void add_security_commands(CLI::App& app, CLI::App& bench, Action& action);
 /// run, env SCENARIO, agent.
 void add_run_commands(CLI::App& app, CLI::App& env, Action& action);
+/// record, replay, annotate, train, eval.
+void add_train_commands(CLI::App& app, Action& action);
 
 }  // namespace i2a::cli

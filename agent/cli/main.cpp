@@ -42,6 +42,7 @@ int main(int argc, char** argv) {
     CLI::App* env = i2a::cli::add_env_commands(app, action);
     i2a::cli::add_run_commands(app, *env, action);
     i2a::cli::add_security_commands(app, *bench, action);
+    i2a::cli::add_train_commands(app, action);
 
     try {
         app.parse(argc, argv);

@@ -119,7 +119,8 @@ int run_agent(const RunFlags& f) {
     return finish(f, agent::run_agents(scenario, registry, f.agents, options_for(f, "agent")));
 }
 
-// Configuration errors exit 2, DDS refusals 3.
+}  // namespace
+
 int guarded(const std::function<int()>& body) {
     try {
         return body();
@@ -131,8 +132,6 @@ int guarded(const std::function<int()>& body) {
         return 3;
     }
 }
-
-}  // namespace
 
 void add_run_commands(CLI::App& app, CLI::App& env, Action& action) {
     static RunFlags run_f;
