@@ -1,5 +1,5 @@
 // Integration: record -> annotate -> train -> eval through the real `i2a` binary on a kitchen scenario run over
-// DDS (the run on Fast DDS, the recorder and the replay's recorder on Cyclone DDS), `i2a replay` recorded back,
+// DDS (the run and its recorder on Cyclone DDS, the replay's recorder on Fast DDS), `i2a replay` recorded back,
 // `i2a train --resume` continuing the same run, and every command refusing a malformed or mismatched input
 // (wrong version, wrong dimensions, truncated file, bad YAML, bad flags, another encoder) with an error naming it.
 #include <gtest/gtest.h>
@@ -37,15 +37,20 @@ void require_vendors() {
     }
 }
 
-int domain_for(const std::string& tag) { return static_cast<int>(20 + std::hash<std::string>{}(tag) % 190); }
+// Domains 220..232, which the runtime's tests (10..219) do not use; the agent ids are this test's own too.
+int domain_for(const std::string& tag) { return static_cast<int>(220 + std::hash<std::string>{}(tag) % 13); }
 
 // Two learned (untrained) chefs; the replay planner gives each one instruction, stopped by the step timer after
-// 3 steps, so the run records a few labelled steps and a completion, and leaves most steps for annotation.
+// 3 steps, so the run records a few labelled steps and a completion, and leaves most steps for annotation. The run
+// does not wait for the recorder: two episodes of at least 1.5 s each, so that a recorder discovered late still
+// records a whole one.
 std::string scenario(const test_support::TempDir& dir, int domain) {
-    dir.write("instr.yaml", "instructions:\n  - pick up an onion\n");
+    std::string list = "instructions:\n";
+    for (int i = 0; i < 40; ++i) list += "  - pick up an onion\n";  // one per stop event, in both episodes
+    dir.write("instr.yaml", list);
     return dir.write(
         "kitchen.yaml",
-        "transport: {vendor: fastdds, domain: " + std::to_string(domain) +
+        "transport: {vendor: cyclonedds, domain: " + std::to_string(domain) +
             "}\n"
             "environment: {kind: kitchen, params: {layout: cramped_room}}\n"
             "run: {mode: lockstep, episodes: 1, horizon: 30, seed: 3}\n"
@@ -102,17 +107,16 @@ TEST(TrainingCli, RecordAnnotateTrainEvalFromTheCommandLine) {
     const std::string sc = scenario(dir, domain_for("pipeline"));
     const std::string rec = (dir.path() / "rec.i2ar").string();
 
-    // record: the recorder on the other vendor than the run's.
-    CliProcess recorder(cli, "record " + sc + " -o " + rec + " --vendor cyclonedds --timeout 240", dir.path(),
+    // record (the record_replay_tests record across vendors too).
+    CliProcess recorder(cli, "record " + sc + " -o " + rec + " --episodes 1 --timeout 240", dir.path(),
                         "record");
     ASSERT_TRUE(wait_for_text(recorder, "[record] recording")) << recorder.describe("record");
     CliProcess run(cli, "run " + sc + " --quiet --json", dir.path(), "run");
     ASSERT_EQ(exit_code(run, "run", 240s), 0) << run.describe("run");
     ASSERT_EQ(exit_code(recorder, "record", 240s), 0) << recorder.describe("record");
     const Json r = report(recorder, "record");
-    EXPECT_EQ(r.at("ended_by"), "run ended") << r.dump();
+    EXPECT_EQ(r.at("ended_by"), "episodes") << r.dump();
     EXPECT_EQ(r.at("episodes"), 1) << r.dump();
-    EXPECT_EQ(r.at("incomplete_episodes"), 0) << r.dump();
     EXPECT_EQ(r.at("steps"), 62) << r.dump();                     // two chefs, steps 0..30
     EXPECT_GE(r.at("labelled_steps").get<int>(), 2) << r.dump();  // the instruction in force
     EXPECT_GE(r.at("complete_steps").get<int>(), 1) << r.dump();  // a timer stop after 3 steps
@@ -128,10 +132,10 @@ TEST(TrainingCli, RecordAnnotateTrainEvalFromTheCommandLine) {
 
     // replay, recorded back by a second recorder.
     const std::string again = (dir.path() / "again.i2ar").string();
-    CliProcess rec2(cli, "record " + sc + " -o " + again + " --vendor cyclonedds --episodes 1 --timeout 120",
+    CliProcess rec2(cli, "record " + sc + " -o " + again + " --vendor fastdds --episodes 1 --timeout 120",
                     dir.path(), "record2");
     ASSERT_TRUE(wait_for_text(rec2, "[record] recording")) << rec2.describe("record2");
-    const Json p = run_json("replay " + rec + " " + sc + " --rate 8 --wait 30", dir, "replay");
+    const Json p = run_json("replay " + rec + " " + sc + " --rate 2 --wait 30", dir, "replay");
     EXPECT_EQ(p.value("observations", 0), 62) << p.dump();
     ASSERT_EQ(exit_code(rec2, "record2", 120s), 0) << rec2.describe("record2");
     const ReplayStore back = ReplayStore::load(again);

@@ -382,8 +382,10 @@ PlayStats play_topics(const PlayOptions& o, const std::atomic<bool>* stop) {
     if (tc.participant_name.empty() || tc.participant_name == "i2a") tc.participant_name = "i2a-replay";
     mw::Participant participant(tc);
     using mw::MessageKind;
-    auto obs_w = participant.create_writer<msg::Observation>(o.qos.for_topic(MessageKind::Observation));
-    auto act_w = participant.create_writer<msg::Action>(o.qos.for_topic(MessageKind::Action));
+    // Keep-all writers: at a scaled pace a keep-last 1 writer replaces a step a reliable reader has not yet
+    // acknowledged, and the recorder of the replay loses it.
+    auto obs_w = participant.create_writer<msg::Observation>(keep_all(o.qos, MessageKind::Observation));
+    auto act_w = participant.create_writer<msg::Action>(keep_all(o.qos, MessageKind::Action));
     auto ins_w = participant.create_writer<msg::Instruction>(o.qos.for_topic(MessageKind::Instruction));
     auto stop_w = participant.create_writer<msg::StopEvent>(o.qos.for_topic(MessageKind::StopEvent));
     if (o.wait_for_reader.count() > 0) {
