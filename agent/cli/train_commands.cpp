@@ -340,6 +340,9 @@ void add_train_commands(CLI::App& app, Action& action) {
     t->add_option("-o,--out", tr.o.out_dir, "Output folder (weights, checkpoint, store, losses)")
         ->capture_default_str();
     t->add_flag("--resume", tr.o.resume, "Continue the run in the output folder from its checkpoint");
+    t->add_option("--replay", tr.o.initial_replay,
+                  "Start from this store (from i2a record and i2a annotate) instead of collecting the prefill")
+        ->check(CLI::ExistingFile);
     t->add_option("--preset", tr.o.preset, "Model sizes")->capture_default_str();
     t->add_option("--embed-dim", tr.o.embed_dim, "Instruction embedding length")
         ->check(CLI::Range(1, 65536))
@@ -367,6 +370,10 @@ void add_train_commands(CLI::App& app, Action& action) {
         ->check(CLI::Range(2, 4096))
         ->capture_default_str();
     t->add_option("--imagine-starts", tr.o.config.imagine_starts, "Imagination start states per update")
+        ->capture_default_str();
+    t->add_option("--balance-labels", tr.o.config.balance_labels,
+                  "Share of windows drawn around a completed segment, every instruction equally often (0: uniform)")
+        ->check(CLI::Range(0.0, 1.0))
         ->capture_default_str();
     t->add_option("--max-steps", tr.o.collect.max_steps, "Steps an episode is cut at")
         ->check(CLI::Range(1, 10000000))

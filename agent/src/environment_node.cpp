@@ -4,6 +4,7 @@
 #include <atomic>
 #include <condition_variable>
 #include <mutex>
+#include <set>
 #include <optional>
 #include <thread>
 #include <unordered_map>
@@ -51,6 +52,7 @@ struct EnvironmentNode::Impl {
     std::size_t action_index = 0, status_index = 0;
     std::vector<Seat> seats;
     std::unordered_map<std::string, std::size_t> seat_of;
+    std::set<std::string> observers_ready;  ///< ids of observers that said they are ready
     std::chrono::nanoseconds lease{std::chrono::seconds(3)};
 
     std::uint64_t episode = 0, step = 0;
@@ -154,7 +156,10 @@ struct EnvironmentNode::Impl {
     void take_statuses() {
         while (statuses->take_one(incoming_status)) {
             const auto it = seat_of.find(incoming_status.agent_id);
-            if (it == seat_of.end()) continue;  // the environment's own, or another run's
+            if (it == seat_of.end()) {  // an observer, the environment's own, or another run's
+                if (observes_run_of(incoming_status, options.agents)) observers_ready.insert(incoming_status.agent_id);
+                continue;
+            }
             Seat& s = seats[it->second];
             s.state = incoming_status.state;
             s.status_step = incoming_status.step;
@@ -245,6 +250,19 @@ struct EnvironmentNode::Impl {
         while (!stopping.load() && Clock::now() < matched_by &&
                !observations->wait_for_matched(static_cast<std::int32_t>(seats.size()), std::chrono::milliseconds(100))) {
             take_input(std::chrono::nanoseconds(0));
+        }
+        // Observers (a recorder) are waited for in full: what they miss of a short run is lost to them.
+        while (observers_ready.size() < options.observers) {
+            if (stopping.load()) return false;
+            if (Clock::now() >= until) {
+                std::lock_guard<std::mutex> lock(mutex);
+                metrics.error = "run.observers: " + std::to_string(options.observers) + " observer(s) expected, " +
+                                std::to_string(observers_ready.size()) + " ready within " +
+                                std::to_string(std::chrono::duration_cast<std::chrono::seconds>(options.start_timeout).count()) +
+                                " s: is the recorder (i2a record) running on this domain, for these agents?";
+                return false;
+            }
+            take_input(std::chrono::milliseconds(50));
         }
         std::lock_guard<std::mutex> lock(mutex);
         metrics.started = true;
@@ -496,13 +514,27 @@ EnvironmentMetrics EnvironmentNode::metrics() const {
 
 Environment& EnvironmentNode::environment() noexcept { return *impl_->env; }
 
-bool ends_run_of(const msg::AgentStatus& status, const std::vector<std::string>& agents) {
-    if (status.agent_id != environment_status_id || status.state != msg::AgentState::Stopped) return false;
+namespace {
+
+// Whether one of `status`'s counters is "agent:<id>" (non-zero) for one of `agents`.
+bool names_an_agent_of(const msg::AgentStatus& status, const std::vector<std::string>& agents) {
     for (const msg::Counter& c : status.counters) {
         if (c.value == 0 || c.name.rfind("agent:", 0) != 0) continue;
         if (std::find(agents.begin(), agents.end(), c.name.substr(6)) != agents.end()) return true;
     }
     return false;
+}
+
+}  // namespace
+
+bool observes_run_of(const msg::AgentStatus& status, const std::vector<std::string>& agents) {
+    return status.agent_id.rfind(observer_status_prefix, 0) == 0 && status.state == msg::AgentState::Running &&
+           names_an_agent_of(status, agents);
+}
+
+bool ends_run_of(const msg::AgentStatus& status, const std::vector<std::string>& agents) {
+    return status.agent_id == environment_status_id && status.state == msg::AgentState::Stopped &&
+           names_an_agent_of(status, agents);
 }
 
 }  // namespace i2a::agent

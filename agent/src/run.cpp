@@ -44,6 +44,7 @@ EnvironmentNodeOptions node_options(const Scenario& s, const RunOptions& o) {
     n.deadline = s.run.deadline;
     n.max_hold = s.run.max_hold;
     n.start_timeout = s.run.start_timeout;
+    n.observers = s.run.observers;
     n.episodes = s.run.episodes;
     n.horizon = s.run.horizon;
     n.seed = s.run.seed;

@@ -30,12 +30,13 @@ RunSettings parse_run(const yaml::Node& r) {
     RunSettings run;
     if (!r.defined()) return run;
     r.expect_keys({"mode", "control_period", "deadline", "max_hold", "episodes", "horizon", "seed", "planning",
-                   "start_timeout"});
+                   "start_timeout", "observers"});
     if (r.has("mode")) run.mode = static_cast<StepMode>(r["mode"].as_choice({"lockstep", "realtime"}));
     if (r.has("control_period")) run.control_period = duration(r["control_period"], true);
     if (r.has("deadline")) run.deadline = duration(r["deadline"], false);
     if (r.has("max_hold")) run.max_hold = duration(r["max_hold"], false);
     if (r.has("start_timeout")) run.start_timeout = duration(r["start_timeout"], false);
+    if (r.has("observers")) run.observers = static_cast<std::uint32_t>(r["observers"].as_int(0, 64));
     if (r.has("episodes")) run.episodes = static_cast<std::uint64_t>(r["episodes"].as_int(1, 1000000));
     if (r.has("horizon")) run.horizon = static_cast<std::uint64_t>(r["horizon"].as_int(0, 100000000));
     if (r.has("seed")) run.seed = static_cast<std::uint64_t>(r["seed"].as_int(0, INT64_MAX));

@@ -75,6 +75,7 @@ TEST(Scenario, EveryMistakeNamesTheFileTheLineAndTheKey) {
          ":4: 'agents[0].vendor': unknown DDS vendor 'opendds'"},
         {"run mode", env + agent + "run: {mode: turbo}\n", ":6: 'run.mode': unknown value 'turbo'"},
         {"realtime without period", env + agent + "run: {mode: realtime}\n", "'run.mode': real-time mode needs a positive control_period"},
+        {"observers", env + agent + "run: {observers: -1}\n", ":6: 'run.observers'"},
         {"environment planner", env + "agents:\n  - id: a\n    controller: {kind: scripted}\n    planner: {kind: environment}\n",
          ":5: 'agents[0].planner.kind': the point environment has no planner of its own"},
         {"env param", "environment: {kind: point, params: {horizn: 5}}\n" + agent, ":1: 'environment.params.horizn': unknown key"},
@@ -111,7 +112,7 @@ TEST(Scenario, AGoodFileIsReadWholeAndDerivedSettingsFollowTheControlPeriod) {
         "scenario.yaml",
         "name: two points\n"
         "environment: {kind: point, params: {horizon: 20}}\n"
-        "run: {mode: realtime, control_period: 20ms, episodes: 3, seed: 5, planning: offline}\n"
+        "run: {mode: realtime, control_period: 20ms, episodes: 3, seed: 5, planning: offline, observers: 2}\n"
         "controller: {preset: tiny, observation: {dim: 4}, actions: {discrete: 5}}\n"
         "agents:\n"
         "  - id: p0\n    planner: {kind: replay, file: r.yaml}\n    stop: {max_steps: 30}\n"
@@ -123,6 +124,7 @@ TEST(Scenario, AGoodFileIsReadWholeAndDerivedSettingsFollowTheControlPeriod) {
     EXPECT_EQ(s.name, "two points");
     EXPECT_EQ(s.run.mode, StepMode::RealTime);
     EXPECT_EQ(s.run.episodes, 3u);
+    EXPECT_EQ(s.run.observers, 2u);
     ASSERT_EQ(s.agents.size(), 2u);
     EXPECT_EQ(s.agents[0].planning, PlanningMode::Offline);
     EXPECT_EQ(s.agents[0].stop.max_steps, 30u);

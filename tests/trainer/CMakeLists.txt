@@ -8,7 +8,7 @@ i2a_add_test(trainer_replay_tests LABEL unit
 if(I2A_HAVE_TORCH)
   find_package(Torch REQUIRED QUIET)  # imported targets are scoped to the directory that found them
   i2a_add_test(trainer_parity_tests LABEL unit
-    SOURCES parity_test.cpp
+    SOURCES parity_test.cpp sampling_test.cpp
     LIBRARIES i2a::trainer ${TORCH_LIBRARIES})
   target_include_directories(trainer_parity_tests PRIVATE ${PROJECT_SOURCE_DIR}/trainer/src)
 

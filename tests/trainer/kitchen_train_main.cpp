@@ -215,6 +215,7 @@ int main(int argc, char** argv) {
     o.config.bc_last_step = k.num("bc_last_step", 0) != 0;
     o.annotate.max_length = static_cast<std::size_t>(k.num("max_length", 20));
     o.config.stop_scale = k.num("stop_scale", 1.0);
+    o.config.balance_labels = k.num("balance_labels", 0.0);
     o.config.actor_scale = k.num("actor_scale", 1.0);
     o.config.learning_rate = k.num("learning_rate", o.config.learning_rate);
     o.collect.temperature = static_cast<float>(k.num("temperature", 1.0));

@@ -42,18 +42,16 @@ int domain_for(const std::string& tag) { return static_cast<int>(220 + std::hash
 
 // Two learned (untrained) chefs; the replay planner gives each one instruction, stopped by the step timer after
 // 3 steps, so the run records a few labelled steps and a completion, and leaves most steps for annotation. The run
-// does not wait for the recorder: two episodes of at least 1.5 s each, so that a recorder discovered late still
-// records a whole one.
+// takes a few milliseconds, less than discovery: `observers: 1` makes its environment wait until the recorder says
+// its readers have matched the run's writers.
 std::string scenario(const test_support::TempDir& dir, int domain) {
-    std::string list = "instructions:\n";
-    for (int i = 0; i < 40; ++i) list += "  - pick up an onion\n";  // one per stop event, in both episodes
-    dir.write("instr.yaml", list);
+    dir.write("instr.yaml", "instructions:\n  - pick up an onion\n");
     return dir.write(
         "kitchen.yaml",
         "transport: {vendor: cyclonedds, domain: " + std::to_string(domain) +
             "}\n"
             "environment: {kind: kitchen, params: {layout: cramped_room}}\n"
-            "run: {mode: lockstep, episodes: 1, horizon: 30, seed: 3}\n"
+            "run: {mode: lockstep, episodes: 1, horizon: 30, seed: 3, observers: 1}\n"
             "controller: {preset: tiny, observation: {dim: 61}, actions: {discrete: 6}, stop_threshold: 1.0}\n"
             "agents:\n"
             "  - {id: chef_0, planner: {kind: replay, file: instr.yaml}, stop: {max_steps: 3}}\n"
@@ -129,6 +127,17 @@ TEST(TrainingCli, RecordAnnotateTrainEvalFromTheCommandLine) {
         for (const auto& s : t.steps) said = said || s.instruction == "pick up an onion";
     }
     EXPECT_TRUE(said);
+    {
+        // The same run without its recorder waits for it, then fails naming the key.
+        std::string text = bytes_of(sc);
+        const std::string key = "observers: 1}";
+        ASSERT_NE(text.find(key), std::string::npos);
+        text.replace(text.find(key), key.size(), "observers: 1, start_timeout: 3s}");
+        CliProcess alone(cli, "run " + dir.write("alone.yaml", text) + " --quiet", dir.path(), "run_alone");
+        EXPECT_NE(exit_code(alone, "run_alone", 60s), 0);
+        EXPECT_NE(alone.out().find("error: run.observers: 1 observer(s) expected, 0 ready within 3 s"), std::string::npos)
+            << alone.describe("run_alone") << alone.out();
+    }
 
     // replay, recorded back by a second recorder.
     const std::string again = (dir.path() / "again.i2ar").string();
@@ -160,9 +169,14 @@ TEST(TrainingCli, RecordAnnotateTrainEvalFromTheCommandLine) {
         const std::string common = " --env kitchen -o " + (dir.path() / "tr").string() +
                                    " --updates 2 --prefill 2 --episodes 1 --batch 2 --sequence 8 --imagine-starts 8 "
                                    "--max-steps 40 --eval-trials 4 --no-png";
-        const Json t1 = run_json("train --rounds 1" + common, dir, "train1");
+        // From the recorded and annotated store: its episode, then one collected in the round.
+        CliProcess t1p(cli, "train --rounds 1 --replay " + ann + common, dir.path(), "train1");
+        ASSERT_EQ(exit_code(t1p, "train1", 300s), 0) << t1p.describe("train1");
+        const Json t1 = report(t1p, "train1");
         EXPECT_EQ(t1.value("rounds", 0), 1) << t1.dump();
         EXPECT_EQ(t1.value("updates", 0), 2) << t1.dump();
+        EXPECT_EQ(t1.value("episodes", 0), 2) << t1.dump();
+        EXPECT_NE(t1p.log().find("starting from " + ann + ": 1 episodes"), std::string::npos) << t1p.log();
         CliProcess t2p(cli, "train --resume --rounds 2" + common, dir.path(), "train2");
         ASSERT_EQ(exit_code(t2p, "train2", 300s), 0) << t2p.describe("train2");
         const Json t2 = report(t2p, "train2");
@@ -319,6 +333,11 @@ TEST(TrainingCli, EachCommandRejectsMalformedOrMismatchedInputNamingIt) {
         std::ofstream(replay, std::ios::binary | std::ios::trunc) << rb.substr(0, rb.size() - 5);
         log = fails("train --resume --rounds 2" + common, dir, "t_cut");
         EXPECT_NE(log.find(replay + ": offset"), std::string::npos) << log;
+        const std::string fresh = " --env kitchen -o " + (dir.path() / "tr2").string() + " --updates 1 --no-eval";
+        log = fails("train --replay " + wrong_dims + fresh, dir, "t_dims");
+        EXPECT_NE(log.find(wrong_dims + ": header: obs_dim is 4 but the store expects 61"), std::string::npos) << log;
+        log = fails("train --replay " + truncated + fresh, dir, "t_replay_cut");
+        EXPECT_NE(log.find(truncated + ": offset"), std::string::npos) << log;
     }
 }
 

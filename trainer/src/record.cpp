@@ -9,6 +9,8 @@
 #include <set>
 #include <thread>
 
+#include <unistd.h>
+
 #include "i2a/agent/environment_node.hpp"
 #include "i2a/core/error.hpp"
 #include "i2a/middleware/participant.hpp"
@@ -86,6 +88,11 @@ class Recording {
         ins_.emplace(participant_->create_reader<msg::Instruction>(keep_all(o_.qos, MessageKind::Instruction)));
         stop_ev_.emplace(participant_->create_reader<msg::StopEvent>(keep_all(o_.qos, MessageKind::StopEvent)));
         status_.emplace(participant_->create_reader<msg::AgentStatus>(o_.qos.for_topic(MessageKind::Status)));
+        ready_.emplace(participant_->create_writer<msg::AgentStatus>(o_.qos.for_topic(MessageKind::Status)));
+        ready_status_.agent_id = std::string(agent::observer_status_prefix) + t.participant_name + "-" +
+                                 std::to_string(static_cast<long long>(::getpid()));
+        ready_status_.state = msg::AgentState::Running;
+        for (const std::string& a : o_.agents) ready_status_.counters.push_back({"agent:" + a, 1});
         waitset_.attach(*obs_);
         waitset_.attach(*act_);
         waitset_.attach(*ins_);
@@ -102,9 +109,11 @@ class Recording {
         std::vector<std::size_t> ready;
         bool run_ended = false;
         Clock::time_point ended_at{};
+        auto next_ready = start;
         while (stats_.ended_by.empty()) {
             waitset_.wait(ready, 50ms);
             drain();
+            say_ready(next_ready);
             if (!run_ended && ended_) {
                 run_ended = true;
                 ended_at = Clock::now();
@@ -132,6 +141,22 @@ class Recording {
   private:
     void say(const std::string& line) const {
         if (o_.log) o_.log(line);
+    }
+
+    // Once the readers have matched the environment's observation writer and every agent's action writer (as the
+    // readers see them), says so every 200 ms, for an environment waiting for its observers (run.observers).
+    void say_ready(Clock::time_point& next) {
+        const auto now = Clock::now();
+        if (now < next) return;
+        next = now + 200ms;
+        if (!matched_) {
+            matched_ = obs_->counters().matched >= 1 &&
+                       act_->counters().matched >= static_cast<std::int32_t>(o_.agents.size());
+            if (!matched_) return;
+            say("matched the run's observation and action writers");
+        }
+        ready_status_.stamp_ns = wall_ns();
+        (void)ready_->write(ready_status_);
     }
 
     OpenEpisode& episode(std::uint64_t e) {
@@ -336,6 +361,9 @@ class Recording {
     std::optional<mw::Reader<msg::Instruction>> ins_;
     std::optional<mw::Reader<msg::StopEvent>> stop_ev_;
     std::optional<mw::Reader<msg::AgentStatus>> status_;
+    std::optional<mw::Writer<msg::AgentStatus>> ready_;
+    msg::AgentStatus ready_status_;
+    bool matched_ = false;
     mw::WaitSet waitset_;
     std::map<std::uint64_t, OpenEpisode> open_;
     std::set<std::uint64_t> written_;

@@ -123,7 +123,12 @@ TrainReport train(const TrainCommandOptions& o, const CommandInputs& inputs, std
             next_seed = j.at("next_seed").get<std::uint64_t>();
             rep.history = read_history(csv);
             log << "train: resumed " << o.out_dir << " at round " << round << ", update " << trainer.step() << ", "
-                << store.size() << " episodes\n";
+                << store.size() << " episodes"
+                << (o.initial_replay.empty() ? "" : " (its own store, not " + o.initial_replay + ")") << "\n";
+        } else if (!o.initial_replay.empty()) {
+            store = ReplayStore::load(o.initial_replay, o.capacity, &dims);
+            log << "train: starting from " << o.initial_replay << ": " << store.size() << " episodes, "
+                << store.labelled_steps() << "/" << store.total_steps() << " steps labelled\n";
         }
         log << "train: preset " << o.preset << " (deter " << hp.deter << ", hidden " << hp.hidden << ", classes "
             << hp.classes << "), obs " << hp.obs_dim << ", actions " << hp.discrete_actions << "+"

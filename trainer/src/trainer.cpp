@@ -1,6 +1,8 @@
 // The update step: sample windows, evaluate the objective, clip, Adam. And the weights export.
 #include <algorithm>
 #include <fstream>
+#include <map>
+#include <string>
 
 #include "i2a/core/error.hpp"
 #include "trainer_impl.hpp"
@@ -10,7 +12,7 @@ namespace i2a::trainer {
 namespace detail {
 
 Batch sample_batch(const ReplayStore& store, const controller::HyperParams& hp, std::size_t B, std::size_t T,
-                   std::mt19937_64& rng) {
+                   std::mt19937_64& rng, double balanced) {
     std::vector<const Track*> tracks;
     std::vector<double> lengths;
     for (const auto& e : store.episodes()) {
@@ -50,11 +52,41 @@ Batch sample_batch(const ReplayStore& store, const controller::HyperParams& hp, 
     auto emb = b.embedding.accessor<float, 3>();
     auto mask = b.mask.accessor<float, 2>();
     std::discrete_distribution<std::size_t> pick(lengths.begin(), lengths.end());
+    // Completed segments (track, step of the completion), weighted 1 / completions of the same instruction.
+    std::vector<std::pair<const Track*, std::size_t>> completions;
+    std::vector<double> weights;
+    if (balanced > 0.0) {
+        std::map<std::string, std::size_t> count;
+        for (const Track* t : tracks) {
+            for (std::size_t k = 0; k < t->steps.size(); ++k) {
+                const Step& s = t->steps[k];
+                if (s.labelled && s.complete) {
+                    completions.emplace_back(t, k);
+                    ++count[s.instruction];
+                }
+            }
+        }
+        for (const auto& [t, k] : completions) weights.push_back(1.0 / static_cast<double>(count[t->steps[k].instruction]));
+    }
+    std::bernoulli_distribution take_completion(completions.empty() ? 0.0 : std::min(1.0, balanced));
+    std::discrete_distribution<std::size_t> pick_completion(weights.begin(), weights.end());
     const std::size_t image_bytes = d.image_bytes();
     for (std::int64_t j = 0; j < Bi; ++j) {
-        const Track& tr = *tracks[pick(rng)];
+        const Track* chosen = nullptr;
+        std::size_t start = 0;
+        if (take_completion(rng)) {
+            const auto& [t, at] = completions[pick_completion(rng)];
+            chosen = t;
+            start = at - std::uniform_int_distribution<std::size_t>(0, std::min(T - 1, at))(rng);
+            if (t->steps.size() > T) start = std::min(start, t->steps.size() - T);
+            else start = 0;
+        } else {
+            chosen = tracks[pick(rng)];
+            const std::size_t len = chosen->steps.size();
+            start = len > T ? std::uniform_int_distribution<std::size_t>(0, len - T)(rng) : 0;
+        }
+        const Track& tr = *chosen;
         const std::size_t n = tr.steps.size();
-        const std::size_t start = n > T ? std::uniform_int_distribution<std::size_t>(0, n - T)(rng) : 0;
         for (std::int64_t t = 0; t < Ti && start + static_cast<std::size_t>(t) < n; ++t) {
             const Step& s = tr.steps[start + static_cast<std::size_t>(t)];
             for (std::int64_t i = 0; i < O; ++i) f[t][j][i] = s.features[static_cast<std::size_t>(i)];
@@ -95,6 +127,7 @@ Trainer::Impl::Impl(const controller::HyperParams& h, const TrainConfig& c, std:
     require(c.lambda >= 0.0 && c.lambda <= 1.0, "lambda", "must be in [0, 1]");
     require(c.free_nats >= 0.0, "free_nats", "must not be negative");
     require(c.threads >= 1, "threads", "must be at least 1");
+    require(c.balance_labels >= 0.0 && c.balance_labels <= 1.0, "balance_labels", "must be in [0, 1]");
     torch::set_num_threads(c.threads);
     model.generator().set_current_seed(s);
     model.init(s);
@@ -128,7 +161,7 @@ LossTerms Trainer::update(const ReplayStore& store) {
                     std::to_string(hp.embed_dim) + ")");
     }
     torch::set_num_threads(m.config.threads);
-    const detail::Batch batch = detail::sample_batch(store, hp, m.config.batch, m.config.sequence, m.rng);
+    const detail::Batch batch = detail::sample_batch(store, hp, m.config.batch, m.config.sequence, m.rng, m.config.balance_labels);
     LossTerms terms;
     m.optimizer->zero_grad();
     torch::Tensor total = detail::objective(m.model, batch, m.config, m.norm, terms);

@@ -25,9 +25,11 @@ struct Batch {
 
 /// Draws B windows of T consecutive steps of one track each, tracks chosen in proportion to their length and
 /// starts uniformly; a track shorter than T is padded (mask 0). The window's first step starts from the zero
-/// state.
+/// state. With `balanced` > 0, each window instead, with that probability, holds one completed segment's last
+/// step at a uniform place, the segment drawn with weight 1 / (completions of its instruction text in the store):
+/// every instruction as often as any other (TrainConfig::balance_labels).
 Batch sample_batch(const ReplayStore& store, const controller::HyperParams& hp, std::size_t B, std::size_t T,
-                   std::mt19937_64& rng);
+                   std::mt19937_64& rng, double balanced = 0.0);
 
 /// DreamerV3's return normaliser: EMAs of the 5th and 95th percentile of the lambda-returns.
 struct ReturnNorm {

@@ -38,6 +38,15 @@ inline constexpr const char* environment_status_id = "@environment";
 /// split run end with it, while another run's environment on the same domain ends none of them.
 bool ends_run_of(const msg::AgentStatus& status, const std::vector<std::string>& agents);
 
+/// The agent ids of observers' statuses start with this. An observer of a run (`i2a record`) writes, once its
+/// readers have matched the run's observation and action writers, a status with an id of its own under this
+/// prefix, state Running and one counter "agent:<id>" (value 1) per agent it records: the environment's
+/// `observers` wait counts these.
+inline constexpr const char* observer_status_prefix = "@observer:";
+
+/// Whether `status` is an observer's readiness for a run that `agents` belong to.
+bool observes_run_of(const msg::AgentStatus& status, const std::vector<std::string>& agents);
+
 struct EnvironmentNodeOptions {
     mw::TransportConfig transport;
     mw::QosSet qos = mw::QosSet::defaults();
@@ -51,6 +60,10 @@ struct EnvironmentNodeOptions {
     /// long (a sample lost in a discovery race costs this, not the whole deadline).
     std::chrono::nanoseconds resend{std::chrono::milliseconds(200)};
     std::chrono::nanoseconds start_timeout{std::chrono::seconds(60)};  ///< wait this long for every agent
+    /// Observers (a recorder started before the run) that must have said they are ready (observes_run_of)
+    /// before the first step, within start_timeout: without this, a run shorter than discovery takes place
+    /// before a recorder sees it. 0: start as soon as the agents are heard.
+    std::uint32_t observers = 0;
     std::uint64_t episodes = 1;
     std::uint64_t horizon = 0;  ///< steps per episode; 0 = the environment's own
     std::uint64_t seed = 0;     ///< episode e starts from seed + e

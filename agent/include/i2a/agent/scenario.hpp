@@ -16,6 +16,8 @@
 //     seed: 7
 //     planning: online                   # the agents' default: online | offline
 //     start_timeout: 60s                 # how long the environment waits for every agent
+//     observers: 0                       # readers of the observations besides the agents' (an `i2a record`
+//                                        #   started first) that must match before the first step
 //   controller: {preset: tiny, observation: {dim: 4}, actions: {discrete: 5}}   # learned default
 //   agents:
 //     - id: a0
@@ -57,6 +59,7 @@ struct RunSettings {
     std::chrono::nanoseconds deadline{std::chrono::seconds(1)};
     std::chrono::nanoseconds max_hold{std::chrono::seconds(60)};
     std::chrono::nanoseconds start_timeout{std::chrono::seconds(60)};
+    std::uint32_t observers = 0;
     std::uint64_t episodes = 1;
     std::uint64_t horizon = 0;
     std::uint64_t seed = 0;

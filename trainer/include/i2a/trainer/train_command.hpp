@@ -30,6 +30,9 @@ struct TrainCommandOptions {
     std::size_t episodes_per_round = 4;
     std::size_t updates_per_round = 50;
     std::size_t capacity = 1024;          ///< replay FIFO, in episodes (paper: 1024)
+    /// A store to start from (`i2a record`, then `i2a annotate`), loaded before the first round in place of the
+    /// prefill collection; it must have the environment's dims. A resumed run keeps its own store instead.
+    std::string initial_replay;
     std::string annotator = "env";        ///< "env" (needs a judge) or "template"
     AnnotateOptions annotate{0.5, 1, 20, Placement::events, 1, 0};
     TrainConfig config;

@@ -50,6 +50,10 @@ struct TrainConfig {
     /// already complete: step t holds o_t, the result of a_{t-1}. Off by default.
     bool bc_last_step = false;
     double stop_scale = 1.0;
+    /// Share of windows drawn around a completed segment, every instruction text equally often, instead of
+    /// uniformly over steps (0: the paper's uniform windows). Rare labels (the soup's steps) get as many
+    /// behaviour-cloning and stop-head targets as common ones.
+    double balance_labels = 0.0;
     double entropy = 3e-4;         ///< actor entropy scale eta (DreamerV3)
     double return_decay = 0.99;    ///< EMA of the 5th-95th return percentile range (DreamerV3)
     int threads = 1;               ///< intra-op threads of libtorch
