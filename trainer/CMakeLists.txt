@@ -1,5 +1,6 @@
 # trainer/ — learning the controller from its own rollouts (paper section 3.4).
-#   i2a_replay  (torch-free): the replay store, annotation, in-process collection and instruction evaluation.
+#   i2a_replay  (torch-free): the replay store, annotation, in-process collection, instruction evaluation and
+#               the task score.
 #   i2a_trainer (libtorch, optional): the world-model / actor-critic / behaviour-cloning trainer that exports
 #               the safetensors the Eigen controller loads.
 add_library(i2a_replay
@@ -9,11 +10,12 @@ add_library(i2a_replay
   src/evaluate.cpp
   src/instruction_set.cpp
   src/record.cpp
-  src/replay.cpp)
+  src/replay.cpp
+  src/task_score.cpp)
 add_library(i2a::replay ALIAS i2a_replay)
 target_include_directories(i2a_replay PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(i2a_replay PUBLIC i2a_core i2a_controller i2a_agent i2a_middleware PRIVATE i2a_yaml)
+target_link_libraries(i2a_replay PUBLIC i2a_core i2a_controller i2a_agent i2a_planner i2a_middleware PRIVATE i2a_yaml)
 i2a_target_warnings(i2a_replay)
 set_target_properties(i2a_replay PROPERTIES EXPORT_NAME replay)
 install(TARGETS i2a_replay EXPORT i2aTargets)

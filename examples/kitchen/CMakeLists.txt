@@ -15,6 +15,7 @@ add_library(i2a_kitchen
   src/planner.cpp
   src/render.cpp
   src/rules.cpp
+  src/score.cpp
   src/subtasks.cpp
   src/trace.cpp
   src/training.cpp)

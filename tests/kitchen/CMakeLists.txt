@@ -32,3 +32,7 @@ target_compile_definitions(kitchen_scenario_tests PRIVATE I2A_KITCHEN_EXAMPLES="
 
 # The trainer's judge of the kitchen (training.hpp) over real episodes.
 i2a_add_test(kitchen_training_tests LABEL unit SOURCES training_test.cpp LIBRARIES i2a::kitchen i2a::replay)
+
+# The trainer's task score on the kitchen with the shipped learned controller (in process, no DDS).
+i2a_add_test(kitchen_score_tests LABEL integration SOURCES score_test.cpp LIBRARIES i2a::kitchen i2a::replay)
+target_compile_definitions(kitchen_score_tests PRIVATE I2A_KITCHEN_EXAMPLES="${PROJECT_SOURCE_DIR}/examples/kitchen")

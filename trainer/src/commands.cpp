@@ -72,6 +72,22 @@ void print_eval(const char* label, const EvalResult& r, std::ostream& log) {
     }
 }
 
+void print_score(const TaskScore& ts, double seconds, std::ostream& log) {
+    char line[320];
+    std::snprintf(line, sizeof(line),
+                  "eval task score: %zu episodes of %llu steps per row, seeds %llu..%llu, planner period %llu steps\n",
+                  ts.seeds.size(), static_cast<unsigned long long>(ts.options.horizon),
+                  static_cast<unsigned long long>(ts.seeds.front()), static_cast<unsigned long long>(ts.seeds.back()),
+                  static_cast<unsigned long long>(ts.options.planner_period));
+    log << line;
+    for (const ScoreRow* r : {&ts.planner_controller, &ts.controller_only, &ts.planner_only}) {
+        std::snprintf(line, sizeof(line), "  %-20s score %.2f (soups served %.2f, shaped score %.2f)\n",
+                      r->name.c_str(), r->score, r->figure("soups_served"), r->figure("shaped_score"));
+        log << line;
+    }
+    log << "eval: task score in " << seconds << " s\n";
+}
+
 }  // namespace
 
 EvalCommandResult eval_command(const EvalCommandOptions& o, const CommandInputs& inputs, std::ostream& log) {
@@ -92,6 +108,22 @@ EvalCommandResult eval_command(const EvalCommandOptions& o, const CommandInputs&
         print_eval("random policy (reference)",
                    evaluate_instructions(*inputs.environment, *inputs.judge, o.weights, hp, enc, random), log);
         log << "eval: " << o.eval.instructions << " trials in " << s << " s\n";
+        if (o.score.episodes == 0) {
+            log << "eval: task score skipped (0 episodes asked for)\n";
+        } else if (!inputs.score.available()) {
+            log << "eval: no task score: environment '" << inputs.environment->kind()
+                << "' offers no planner and scripted actor to score with\n";
+        } else {
+            ScoreOptions so = o.score;
+            so.greedy = o.eval.greedy;
+            so.temperature = o.eval.temperature;
+            so.stop_threshold = o.eval.stop_threshold;
+            so.image_channels = o.eval.image_channels;
+            const auto t1 = std::chrono::steady_clock::now();
+            res.score = score_task(inputs.score, o.weights, hp, enc, so);
+            print_score(*res.score, std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count(),
+                        log);
+        }
     } catch (const std::exception& e) {
         res.status = 1;
         res.error = e.what();

@@ -6,6 +6,7 @@
 #include <utility>
 
 #include "i2a/core/error.hpp"
+#include "i2a/kitchen/score.hpp"
 
 namespace i2a::kitchen {
 
@@ -296,6 +297,7 @@ trainer::CommandInputs KitchenTraining::inputs(controller::LanguageEncoder* enco
     in.judge = judge.get();
     in.encoder = encoder;
     in.action_names = action_names();
+    in.score = score_inputs(environment->config().layout);
     return in;
 }
 

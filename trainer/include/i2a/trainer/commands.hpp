@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <iosfwd>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -13,6 +14,7 @@
 #include "i2a/controller/language_encoder.hpp"
 #include "i2a/trainer/annotate.hpp"
 #include "i2a/trainer/evaluate.hpp"
+#include "i2a/trainer/task_score.hpp"
 
 namespace i2a::trainer {
 
@@ -29,6 +31,7 @@ struct CommandInputs {
     const SubtaskJudge* judge = nullptr;            ///< for the env annotator and evaluation
     controller::LanguageEncoder* encoder = nullptr; ///< default: the hashing encoder of the model's embed_dim
     std::vector<std::string> action_names;          ///< for the template annotator (default: the environment's)
+    ScoreInputs score;                              ///< for the task score of evaluation (empty: none)
 };
 
 struct AnnotateCommandOptions {
@@ -48,15 +51,21 @@ struct EvalCommandOptions {
     int embed_dim = 384;
     int cnn_depth = 16;
     EvalOptions eval;
+    /// The task score (task_score.hpp); episodes 0 skips it. Its greedy, temperature, stop_threshold and
+    /// image_channels are taken from `eval`.
+    ScoreOptions score;
 };
 
 /// The result of an evaluation command.
 struct EvalCommandResult : CommandStatus {
     EvalResult result;
+    std::optional<TaskScore> score;  ///< when asked for and the environment offers the score's inputs
 };
 
 /// Environment-judged instruction following of `weights` (needs environment and judge). Prints the accuracy,
-/// the per-sub-task figures and a random-policy reference measured the same way.
+/// the per-sub-task figures and a random-policy reference measured the same way; then, unless
+/// options.score.episodes is 0, the task score of the three configurations when `inputs.score` is available
+/// (otherwise it logs that the environment offers none, which is not an error).
 EvalCommandResult eval_command(const EvalCommandOptions& options, const CommandInputs& inputs, std::ostream& log);
 
 /// The language encoder a command uses: `inputs.encoder`, or a hashing encoder of `dim` owned by `fallback`.

@@ -68,7 +68,8 @@ std::vector<std::string> action_names();
 struct KitchenTraining {
     std::unique_ptr<KitchenEnvironment> environment;
     std::unique_ptr<trainer::SubtaskJudge> judge;
-    /// Inputs for train(), annotate_command() and eval_command(); `encoder` may be null (the hashing default).
+    /// Inputs for train(), annotate_command() and eval_command() (with the task score's, score.hpp); `encoder` may
+    /// be null (the hashing default).
     trainer::CommandInputs inputs(controller::LanguageEncoder* encoder = nullptr) const;
 };
 
