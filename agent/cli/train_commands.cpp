@@ -182,6 +182,28 @@ nlohmann::json eval_json(const trainer::EvalResult& r) {
             {"per_entry", per}};
 }
 
+nlohmann::json score_json(const trainer::TaskScore& s) {
+    nlohmann::json rows = nlohmann::json::object();
+    for (const trainer::ScoreRow* r : {&s.planner_controller, &s.controller_only, &s.planner_only}) {
+        rows[r->name] = {{"meaning", r->meaning},
+                         {"score", r->score},
+                         {"soups_served", r->figure("soups_served")},
+                         {"shaped_score", r->figure("shaped_score")},
+                         {"episode_scores", r->episode_scores},
+                         {"planner_answers", r->answers},
+                         {"instructions", r->instructions},
+                         {"stops", r->stops}};
+    }
+    return {{"planner_controller", s.planner_controller.score},
+            {"controller_only", s.controller_only.score},
+            {"planner_only", s.planner_only.score},
+            {"episodes", s.seeds.size()},
+            {"horizon", s.options.horizon},
+            {"planner_period", s.options.planner_period},
+            {"seeds", s.seeds},
+            {"rows", rows}};
+}
+
 int run_eval(EvalFlags& f) {
     TrainingEnvironment env = training_environment(f.env);
     if (!env.judge) {
@@ -194,6 +216,7 @@ int run_eval(EvalFlags& f) {
             *env.judge, trainer::load_instruction_set(f.instructions, env.judge->vocabulary()));
         f.o.eval.held_out = true;
     }
+    f.o.score.seed = f.o.eval.seed;
     const auto encoder = f.encoder.make(f.o.embed_dim);
     trainer::CommandInputs in = command_inputs(env, encoder.get());
     if (listed) in.judge = listed.get();
@@ -202,6 +225,7 @@ int run_eval(EvalFlags& f) {
     if (f.json) {
         nlohmann::json j = eval_json(r.result);
         j["weights"] = f.o.weights;
+        if (r.score) j["score"] = score_json(*r.score);
         j["instructions"] = f.instructions.empty() ? (f.training_phrasings ? "training" : "held_out") : f.instructions;
         std::cout << j.dump() << std::endl;
     }
@@ -308,7 +332,8 @@ void add_train_commands(CLI::App& app, Action& action) {
 
     static EvalFlags ev;
     CLI::App* e =
-        app.add_subcommand("eval", "Instruction-following accuracy of exported weights, judged by the environment");
+        app.add_subcommand("eval", "Instruction-following accuracy and task score of exported weights, judged by the "
+                                   "environment");
     e->add_option("weights", ev.o.weights, "Exported controller weights (safetensors)")
         ->required()
         ->check(CLI::ExistingFile);
@@ -328,6 +353,17 @@ void add_train_commands(CLI::App& app, Action& action) {
         ->check(CLI::Range(1, 100000))
         ->capture_default_str();
     e->add_option("--tolerance", ev.o.eval.tolerance, "Steps the stop may be off the completion")
+        ->capture_default_str();
+    e->add_option("--score-episodes", ev.o.score.episodes,
+                   "Episodes per row of the task score (planner + controller, controller only, planner only); 0 skips it")
+        ->check(CLI::Range(0, 100000))
+        ->capture_default_str();
+    e->add_option("--planner-period", ev.o.score.planner_period,
+                  "Task score: env steps one planner answer takes (the paper's 1.04 s at 37.5 steps/s)")
+        ->check(CLI::Range(1, 1000000))
+        ->capture_default_str();
+    e->add_option("--horizon", ev.o.score.horizon, "Task score: steps per episode")
+        ->check(CLI::Range(1, 1000000))
         ->capture_default_str();
     e->add_flag("--json", ev.json, "Print the result as one JSON object on stdout");
     ev.encoder.add_to(*e);

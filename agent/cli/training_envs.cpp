@@ -6,6 +6,7 @@
 #include "environments.hpp"
 #include "i2a/agent/scenario.hpp"
 #include "i2a/core/error.hpp"
+#include "i2a/kitchen/score.hpp"
 #include "i2a/kitchen/training.hpp"
 #include "i2a/planner_gateway/embeddings_encoder.hpp"
 
@@ -38,6 +39,7 @@ TrainingEnvironment training_environment(const std::string& spec) {
         // The kind name: the kitchen trainers train and evaluate on; a scenario: its own params.
         const std::string layout = setup.params.get_string("layout", "cramped_room");
         out.judge = kitchen::make_kitchen_judge(layout);
+        out.score = kitchen::score_inputs(layout);
         if (!is_file) {
             kitchen::KitchenTraining k = kitchen::make_kitchen_training();
             out.environment = std::move(k.environment);
@@ -83,6 +85,7 @@ trainer::CommandInputs command_inputs(TrainingEnvironment& env, controller::Lang
     in.judge = env.judge.get();
     in.encoder = encoder;
     in.action_names = env.environment->info().actions.names;
+    in.score = env.score;
     return in;
 }
 

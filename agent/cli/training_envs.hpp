@@ -19,6 +19,7 @@ struct TrainingEnvironment {
     std::unique_ptr<agent::Environment> environment;
     std::unique_ptr<trainer::SubtaskJudge> judge;  ///< null when the environment has none
     std::vector<std::string> agents;
+    trainer::ScoreInputs score;  ///< the task score's inputs (empty when the environment offers none)
 };
 
 /// `spec` is a scenario file (its environment: section) or a kind name (kitchen: agents chef_0 and chef_1,

@@ -36,3 +36,10 @@ i2a_add_test(kitchen_training_tests LABEL unit SOURCES training_test.cpp LIBRARI
 # The trainer's task score on the kitchen with the shipped learned controller (in process, no DDS).
 i2a_add_test(kitchen_score_tests LABEL integration SOURCES score_test.cpp LIBRARIES i2a::kitchen i2a::replay)
 target_compile_definitions(kitchen_score_tests PRIVATE I2A_KITCHEN_EXAMPLES="${PROJECT_SOURCE_DIR}/examples/kitchen")
+
+# `i2a eval --env kitchen`: the task score block (text and JSON) and its flags.
+i2a_add_test(kitchen_score_cli_test LABEL integration SOURCES score_cli_test.cpp
+  LIBRARIES i2a_bench_transport nlohmann_json::nlohmann_json)
+target_compile_definitions(kitchen_score_cli_test PRIVATE I2A_CLI="$<TARGET_FILE:i2a>"
+  I2A_KITCHEN_EXAMPLES="${PROJECT_SOURCE_DIR}/examples/kitchen")
+add_dependencies(kitchen_score_cli_test i2a)

@@ -4,6 +4,7 @@
 // planner's instructions.
 #include <gtest/gtest.h>
 
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -12,6 +13,8 @@
 #include "i2a/kitchen/episode.hpp"
 #include "i2a/kitchen/score.hpp"
 #include "i2a/kitchen/subtasks.hpp"
+#include "i2a/kitchen/training.hpp"
+#include "i2a/trainer/commands.hpp"
 #include "i2a/trainer/collect.hpp"
 #include "i2a/trainer/task_score.hpp"
 
@@ -192,6 +195,29 @@ TEST(KitchenTaskScore, OptionsOutOfRangeAndMissingInputsAreRefusedNamingTheOptio
     // The same options with the inputs in place are accepted.
     EXPECT_EQ(trainer::score_task(in, weights, hp, enc, short_run(1, 10, 1)).seeds.size(), 1u);
     EXPECT_THROW(kitchen::score_inputs("no_such_layout"), ConfigError);
+}
+
+TEST(KitchenTaskScore, EvalCommandScoresWhenTheEnvironmentOffersTheInputsAndSaysSoWhenNot) {
+    const kitchen::KitchenTraining k = kitchen::make_kitchen_training();
+    trainer::EvalCommandOptions o;
+    o.weights = weights;
+    o.eval.instructions = 2;
+    o.score = short_run(2, 50, 5);
+    std::ostringstream with_log;
+    const trainer::EvalCommandResult with = trainer::eval_command(o, k.inputs(), with_log);
+    ASSERT_TRUE(with.ok()) << with.error;
+    ASSERT_TRUE(with.score.has_value()) << with_log.str();
+    EXPECT_EQ(with.score->seeds, (std::vector<std::uint64_t>{77, 78}));
+    EXPECT_NE(with_log.str().find("  planner_only "), std::string::npos) << with_log.str();
+
+    trainer::CommandInputs bare = k.inputs();
+    bare.score = {};
+    std::ostringstream log;
+    const trainer::EvalCommandResult r = trainer::eval_command(o, bare, log);
+    ASSERT_TRUE(r.ok()) << r.error;  // not an error
+    EXPECT_FALSE(r.score.has_value());
+    EXPECT_NE(log.str().find("no task score"), std::string::npos) << log.str();
+    EXPECT_EQ(r.result.trials, 2u);  // the instruction figures are still there
 }
 
 }  // namespace
