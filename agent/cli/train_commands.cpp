@@ -331,9 +331,9 @@ void add_train_commands(CLI::App& app, Action& action) {
     a->callback([&action] { action = [] { return guarded([] { return run_annotate(ann); }); }; });
 
     static EvalFlags ev;
-    CLI::App* e =
-        app.add_subcommand("eval", "Instruction-following accuracy and task score of exported weights, judged by the "
-                                   "environment");
+    CLI::App* e = app.add_subcommand("eval",
+                                     "Instruction-following accuracy and task score of exported weights, judged by the "
+                                     "environment");
     e->add_option("weights", ev.o.weights, "Exported controller weights (safetensors)")
         ->required()
         ->check(CLI::ExistingFile);
@@ -354,8 +354,9 @@ void add_train_commands(CLI::App& app, Action& action) {
         ->capture_default_str();
     e->add_option("--tolerance", ev.o.eval.tolerance, "Steps the stop may be off the completion")
         ->capture_default_str();
-    e->add_option("--score-episodes", ev.o.score.episodes,
-                   "Episodes per row of the task score (planner + controller, controller only, planner only); 0 skips it")
+    e->add_option(
+         "--score-episodes", ev.o.score.episodes,
+         "Episodes per row of the task score (planner + controller, controller only, planner only); 0 skips it")
         ->check(CLI::Range(0, 100000))
         ->capture_default_str();
     e->add_option("--planner-period", ev.o.score.planner_period,

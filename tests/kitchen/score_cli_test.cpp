@@ -38,14 +38,13 @@ TEST(KitchenEvalScore, JsonAndTextCarryTheThreeRowsOnTheSameSeeds) {
         ASSERT_TRUE(s.contains(row)) << row;
         EXPECT_TRUE(s[row].is_number()) << row;
         const nlohmann::json& d = s["rows"][row];
-        for (const char* key : {"meaning", "score", "soups_served", "shaped_score", "episode_scores",
-                                "planner_answers", "instructions", "stops"}) {
+        for (const char* key : {"meaning", "score", "soups_served", "shaped_score", "episode_scores", "planner_answers",
+                                "instructions", "stops"}) {
             EXPECT_TRUE(d.contains(key)) << row << " lacks " << key;
         }
         EXPECT_EQ(d["episode_scores"].size(), 3u) << row;
         EXPECT_EQ(d["score"], s[row]) << row;
-        EXPECT_NE(r.out.find("  " + std::string(row) + " "), std::string::npos) << "text row " << row << ":\n"
-                                                                                 << r.out;
+        EXPECT_NE(r.out.find("  " + std::string(row) + " "), std::string::npos) << "text row " << row << ":\n" << r.out;
     }
     EXPECT_EQ(s["episodes"], 3);
     EXPECT_EQ(s["horizon"], 120);
@@ -68,12 +67,10 @@ TEST(KitchenEvalScore, ZeroEpisodesSkipsTheScore) {
 
 TEST(KitchenEvalScore, BadScoreFlagsAreRefusedNamingTheFlag) {
     ASSERT_EQ(eval("--score-episodes 1 --horizon 10 --planner-period 2").code, 0);
-    for (const auto& [args, flag] : {std::pair{"--score-episodes -1", "--score-episodes"},
-                                     std::pair{"--score-episodes many", "--score-episodes"},
-                                     std::pair{"--planner-period 0", "--planner-period"},
-                                     std::pair{"--planner-period 1.5", "--planner-period"},
-                                     std::pair{"--horizon 0", "--horizon"},
-                                     std::pair{"--horizon x", "--horizon"}}) {
+    for (const auto& [args, flag] :
+         {std::pair{"--score-episodes -1", "--score-episodes"}, std::pair{"--score-episodes many", "--score-episodes"},
+          std::pair{"--planner-period 0", "--planner-period"}, std::pair{"--planner-period 1.5", "--planner-period"},
+          std::pair{"--horizon 0", "--horizon"}, std::pair{"--horizon x", "--horizon"}}) {
         const Result r = eval(std::string("--score-episodes 1 --horizon 10 --planner-period 2 ") + args);
         EXPECT_NE(r.code, 0) << args << ":\n" << r.out;
         EXPECT_NE(r.out.find(flag), std::string::npos) << args << ":\n" << r.out;

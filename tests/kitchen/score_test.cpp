@@ -2,6 +2,8 @@
 // seeds and repeat exactly; planner_only is the scripted episode when the planner answers every step and falls
 // when it answers less often; controller_only runs on the null embedding and planner_controller on the
 // planner's instructions.
+#include "i2a/kitchen/score.hpp"
+
 #include <gtest/gtest.h>
 
 #include <sstream>
@@ -11,11 +13,10 @@
 #include "i2a/controller/language_encoder.hpp"
 #include "i2a/core/error.hpp"
 #include "i2a/kitchen/episode.hpp"
-#include "i2a/kitchen/score.hpp"
 #include "i2a/kitchen/subtasks.hpp"
 #include "i2a/kitchen/training.hpp"
-#include "i2a/trainer/commands.hpp"
 #include "i2a/trainer/collect.hpp"
+#include "i2a/trainer/commands.hpp"
 #include "i2a/trainer/task_score.hpp"
 
 namespace {
@@ -112,9 +113,9 @@ TEST(KitchenTaskScore, TheThreeRowsRunOnTheSameSeedsAndRepeatExactly) {
     EXPECT_EQ(a.planner_only.answers, 3u * 2u * 30u);
 
     const trainer::TaskScore b = trainer::score_task(in, weights, shipped_model(in), enc, o);
-    for (const auto& [x, y] : {std::pair{&a.planner_controller, &b.planner_controller},
-                               std::pair{&a.controller_only, &b.controller_only},
-                               std::pair{&a.planner_only, &b.planner_only}}) {
+    for (const auto& [x, y] :
+         {std::pair{&a.planner_controller, &b.planner_controller}, std::pair{&a.controller_only, &b.controller_only},
+          std::pair{&a.planner_only, &b.planner_only}}) {
         EXPECT_EQ(x->actions_digest, y->actions_digest) << x->name;
         EXPECT_EQ(x->episode_scores, y->episode_scores) << x->name;
         EXPECT_EQ(x->figure("shaped_score"), y->figure("shaped_score")) << x->name;

@@ -121,8 +121,7 @@ EvalCommandResult eval_command(const EvalCommandOptions& o, const CommandInputs&
             so.image_channels = o.eval.image_channels;
             const auto t1 = std::chrono::steady_clock::now();
             res.score = score_task(inputs.score, o.weights, hp, enc, so);
-            print_score(*res.score, std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count(),
-                        log);
+            print_score(*res.score, std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count(), log);
         }
     } catch (const std::exception& e) {
         res.status = 1;

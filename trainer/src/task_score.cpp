@@ -82,8 +82,9 @@ void query(Instructed& a, std::uint64_t t, const std::shared_ptr<const msg::Obse
     ctx.instruction = a.text;
     ctx.instruction_step = a.issued;
     (void)a.planner->advance(ctx);
-    ctx.reason = a.id == 0 ? planner::EmitReason::First : a.stopped ? planner::EmitReason::Stop
-                                                                     : planner::EmitReason::Cadence;
+    ctx.reason = a.id == 0   ? planner::EmitReason::First
+                 : a.stopped ? planner::EmitReason::Stop
+                             : planner::EmitReason::Cadence;
     a.pending = a.planner->emit(ctx).instruction;
 }
 
@@ -126,12 +127,14 @@ void run_episode(Setup& s, Row row, std::uint64_t seed, ScoreRow& out) {
     }
     for (std::size_t i = 0; i < chefs.size(); ++i) {
         chefs[i].planner = s.inputs.planner(i, seed);
-        if (!chefs[i].planner) throw Error("task score: the environment made no planner for agent " + std::to_string(i));
+        if (!chefs[i].planner)
+            throw Error("task score: the environment made no planner for agent " + std::to_string(i));
         chefs[i].agent_id = "agent_" + std::to_string(i);
     }
     for (std::size_t i = 0; i < actors.size(); ++i) {
         actors[i] = s.inputs.actor(i, seed);
-        if (!actors[i]) throw Error("task score: the environment made no scripted actor for agent " + std::to_string(i));
+        if (!actors[i])
+            throw Error("task score: the environment made no scripted actor for agent " + std::to_string(i));
     }
 
     const msg::Action noop = noop_of(s.info);
@@ -224,8 +227,9 @@ ScoreRow run_row(Setup& s, Row row, const std::vector<std::uint64_t>& seeds) {
     switch (row) {
         case Row::PlannerController:
             r.name = "planner_controller";
-            r.meaning = "each agent runs the learned controller on the instruction its language planner last answered "
-                        "(one answer per planner period, asynchronous: the controller never waits)";
+            r.meaning =
+                "each agent runs the learned controller on the instruction its language planner last answered "
+                "(one answer per planner period, asynchronous: the controller never waits)";
             break;
         case Row::ControllerOnly:
             r.name = "controller_only";
@@ -233,8 +237,9 @@ ScoreRow run_row(Setup& s, Row row, const std::vector<std::uint64_t>& seeds) {
             break;
         case Row::PlannerOnly:
             r.name = "planner_only";
-            r.meaning = "no controller: once per planner period each agent takes the action the environment's "
-                        "scripted actor picks from the observation the planner saw, and the no-op otherwise";
+            r.meaning =
+                "no controller: once per planner period each agent takes the action the environment's "
+                "scripted actor picks from the observation the planner saw, and the no-op otherwise";
             break;
     }
     for (const std::uint64_t seed : seeds) run_episode(s, row, seed, r);
