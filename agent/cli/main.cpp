@@ -47,7 +47,9 @@ int main(int argc, char** argv) {
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
-        return app.exit(e);
+        // CLI11 prints the message (or the help); a bad flag is a configuration error, exit code 2, as for a bad
+        // file (CLI11's own codes, 105 and up, are not documented anywhere of ours).
+        return app.exit(e) == 0 ? 0 : 2;
     }
     std::signal(SIGINT, on_signal);
     std::signal(SIGTERM, on_signal);

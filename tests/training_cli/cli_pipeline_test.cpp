@@ -311,8 +311,11 @@ TEST(TrainingCli, EachCommandRejectsMalformedOrMismatchedInputNamingIt) {
         EXPECT_NE(log.find(f), std::string::npos) << b.yaml << log;
         EXPECT_NE(log.find(b.says), std::string::npos) << b.yaml << log;
     }
-    log = fails("eval " + w + " --env kitchen --trials 0", dir, "e_flag");
-    EXPECT_NE(log.find("--trials"), std::string::npos) << log;
+    {
+        CliProcess bad(cli, "eval " + w + " --env kitchen --trials 0", dir.path(), "e_flag");
+        EXPECT_EQ(exit_code(bad, "e_flag"), 2) << "a flag error is a configuration error";
+        EXPECT_NE(bad.log().find("--trials"), std::string::npos) << bad.log();
+    }
     log = fails("eval " + w + " --env nowhere", dir, "e_env");
     EXPECT_NE(log.find("'--env': 'nowhere' is neither a scenario file nor an environment kind"), std::string::npos)
         << log;
