@@ -157,7 +157,10 @@ struct EnvironmentNode::Impl {
         while (statuses->take_one(incoming_status)) {
             const auto it = seat_of.find(incoming_status.agent_id);
             if (it == seat_of.end()) {  // an observer, the environment's own, or another run's
-                if (observes_run_of(incoming_status, options.agents)) observers_ready.insert(incoming_status.agent_id);
+                // Every agent has an action writer of its own.
+                if (observes_run_of(incoming_status, options.agents, static_cast<std::int64_t>(seats.size()))) {
+                    observers_ready.insert(incoming_status.agent_id);
+                }
                 continue;
             }
             Seat& s = seats[it->second];
@@ -527,9 +530,18 @@ bool names_an_agent_of(const msg::AgentStatus& status, const std::vector<std::st
 
 }  // namespace
 
-bool observes_run_of(const msg::AgentStatus& status, const std::vector<std::string>& agents) {
-    return status.agent_id.rfind(observer_status_prefix, 0) == 0 && status.state == msg::AgentState::Running &&
-           names_an_agent_of(status, agents);
+bool observes_run_of(const msg::AgentStatus& status, const std::vector<std::string>& agents,
+                     std::int64_t action_writers) {
+    if (status.agent_id.rfind(observer_status_prefix, 0) != 0 || status.state != msg::AgentState::Running ||
+        !names_an_agent_of(status, agents)) {
+        return false;
+    }
+    std::int64_t observations = 0, actions = 0;
+    for (const msg::Counter& c : status.counters) {
+        if (c.name == "observation_writers") observations = c.value;
+        if (c.name == "action_writers") actions = c.value;
+    }
+    return observations >= 1 && actions >= action_writers;
 }
 
 bool ends_run_of(const msg::AgentStatus& status, const std::vector<std::string>& agents) {

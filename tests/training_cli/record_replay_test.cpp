@@ -6,6 +6,7 @@
 
 #include <cstring>
 #include <fstream>
+#include <mutex>
 #include <thread>
 
 #include "i2a/core/error.hpp"
@@ -90,8 +91,12 @@ TEST_P(RecordReplay, AStorePlayedOnOneVendorIsRecordedBackStepForStep) {
     ro.max_episodes = 2;
     ro.timeout = 60s;
     std::atomic<bool> recording{false};
-    ro.log = [&recording](const std::string& line) {
+    std::mutex log_mutex;
+    std::string record_log;  // what the recorder said, for a failure's message
+    ro.log = [&](const std::string& line) {
         if (line.rfind("recording", 0) == 0) recording = true;
+        std::lock_guard<std::mutex> lock(log_mutex);
+        record_log += line + "\n";
     };
     RecordStats rs;
     std::string record_error;
@@ -120,7 +125,7 @@ TEST_P(RecordReplay, AStorePlayedOnOneVendorIsRecordedBackStepForStep) {
     EXPECT_EQ(ps.instructions, 2u);
     EXPECT_EQ(ps.stop_events, 2u);
     EXPECT_EQ(ps.write_failures, 0u);
-    EXPECT_EQ(rs.ended_by, "episodes");
+    EXPECT_EQ(rs.ended_by, "episodes") << record_log;
     EXPECT_EQ(rs.episodes, 2u);
     EXPECT_EQ(rs.incomplete_episodes, 0u);
     EXPECT_EQ(rs.missing_actions, 0u);

@@ -26,6 +26,9 @@ using namespace std::chrono_literals;
 // A finished episode waits this long before it is put together: a stop event written for the step before the
 // last observation may arrive after that observation (another topic).
 constexpr auto kGrace = 300ms;
+// And up to this long while one of its actions names an instruction that has not arrived (a reliable sample
+// repaired after a late match arrives after the steps that follow it).
+constexpr auto kInstructionWait = 3s;
 
 std::int64_t wall_ns() {
     return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch())
@@ -143,18 +146,22 @@ class Recording {
         if (o_.log) o_.log(line);
     }
 
-    // Once the readers have matched the environment's observation writer and every agent's action writer (as the
-    // readers see them), says so every 200 ms, for an environment waiting for its observers (run.observers).
+    // Every 200 ms, the writers the readers have matched, for an environment or a player waiting for its
+    // observers (run.observers, play_topics).
     void say_ready(Clock::time_point& next) {
         const auto now = Clock::now();
         if (now < next) return;
         next = now + 200ms;
-        if (!matched_) {
-            matched_ = obs_->counters().matched >= 1 &&
-                       act_->counters().matched >= static_cast<std::int32_t>(o_.agents.size());
-            if (!matched_) return;
-            say("matched the run's observation and action writers");
+        const std::int32_t observations = obs_->counters().matched, actions = act_->counters().matched;
+        if (observations != said_observations_ || actions != said_actions_) {
+            say("matched " + std::to_string(observations) + " observation and " + std::to_string(actions) +
+                " action writer(s)");
+            said_observations_ = observations;
+            said_actions_ = actions;
         }
+        ready_status_.counters.resize(o_.agents.size());
+        ready_status_.counters.push_back({"observation_writers", observations});
+        ready_status_.counters.push_back({"action_writers", actions});
         ready_status_.stamp_ns = wall_ns();
         (void)ready_->write(ready_status_);
     }
@@ -216,7 +223,11 @@ class Recording {
             // The newest episode that is done and past its grace ends every older one (their end was lost).
             std::int64_t upto = -1;
             for (const auto& [e, ep] : open_) {
-                if (ep.done() && (all || now - ep.finished >= kGrace)) upto = static_cast<std::int64_t>(e);
+                const auto waited = now - ep.finished;
+                if (ep.done() &&
+                    (all || (waited >= kGrace && (instructions_known(ep) || waited >= kInstructionWait)))) {
+                    upto = static_cast<std::int64_t>(e);
+                }
             }
             if (upto < 0) return;
             auto first = open_.begin();
@@ -231,6 +242,20 @@ class Recording {
             }
             write(e, ep);
         }
+    }
+
+    // Whether every instruction the episode's actions name has arrived.
+    bool instructions_known(const OpenEpisode& ep) const {
+        for (std::size_t i = 0; i < ep.steps.size(); ++i) {
+            for (const auto& [k, slot] : ep.steps[i]) {
+                (void)k;
+                if (slot.have_action && slot.action.instruction_id != 0 &&
+                    instructions_[i].count(slot.action.instruction_id) == 0) {
+                    return false;
+                }
+            }
+        }
+        return true;
     }
 
     // The setpoint text and embedding of instruction `id` of agent `i`, or false when it is unknown.
@@ -363,7 +388,7 @@ class Recording {
     std::optional<mw::Reader<msg::AgentStatus>> status_;
     std::optional<mw::Writer<msg::AgentStatus>> ready_;
     msg::AgentStatus ready_status_;
-    bool matched_ = false;
+    std::int32_t said_observations_ = 0, said_actions_ = 0;
     mw::WaitSet waitset_;
     std::map<std::uint64_t, OpenEpisode> open_;
     std::set<std::uint64_t> written_;
@@ -417,7 +442,27 @@ PlayStats play_topics(const PlayOptions& o, const std::atomic<bool>* stop) {
     auto ins_w = participant.create_writer<msg::Instruction>(o.qos.for_topic(MessageKind::Instruction));
     auto stop_w = participant.create_writer<msg::StopEvent>(o.qos.for_topic(MessageKind::StopEvent));
     if (o.wait_for_reader.count() > 0) {
-        if (!obs_w.wait_for_matched(1, o.wait_for_reader)) {
+        const auto until = Clock::now() + o.wait_for_reader;
+        std::vector<std::string> ids;
+        for (std::uint32_t a = 0; a < tracks; ++a) ids.push_back(id_of(a));
+        auto statuses = participant.create_reader<msg::AgentStatus>(o.qos.for_topic(MessageKind::Status));
+        bool recorder = false;
+        msg::AgentStatus s;
+        // A reader of the observations first; then, for as long as a recorder of these agents is heard and not
+        // yet matched to both writers, its readiness (one action writer publishes every track).
+        const bool any = obs_w.wait_for_matched(1, o.wait_for_reader);
+        // No recorder heard this long after a reader matched: the reader is something else (a controller).
+        const auto unheard_until = Clock::now() + std::min<Clock::duration>(o.wait_for_reader / 2, 2s);
+        bool heard = false;
+        while (any && !recorder && Clock::now() < until && (heard || Clock::now() < unheard_until)) {
+            while (statuses.take_one(s)) {
+                heard = heard || s.agent_id.rfind(agent::observer_status_prefix, 0) == 0;
+                recorder = recorder || agent::observes_run_of(s, ids, 1);
+            }
+            std::this_thread::sleep_for(20ms);
+        }
+        if (recorder && o.log) o.log("a recorder is ready");
+        if (!any) {
             if (o.log) o.log("no reader of i2a/observation yet; publishing anyway");
         } else {
             // A recorder reads every topic: give its other readers a moment to match too (a controller-side

@@ -38,14 +38,17 @@ inline constexpr const char* environment_status_id = "@environment";
 /// split run end with it, while another run's environment on the same domain ends none of them.
 bool ends_run_of(const msg::AgentStatus& status, const std::vector<std::string>& agents);
 
-/// The agent ids of observers' statuses start with this. An observer of a run (`i2a record`) writes, once its
-/// readers have matched the run's observation and action writers, a status with an id of its own under this
-/// prefix, state Running and one counter "agent:<id>" (value 1) per agent it records: the environment's
-/// `observers` wait counts these.
+/// The agent ids of observers' statuses start with this. An observer of a run (`i2a record`) writes, every
+/// 200 ms, a status with an id of its own under this prefix, state Running, one counter "agent:<id>" (value 1)
+/// per agent it records, and the writers its readers have matched, as the readers see them:
+/// "observation_writers" and "action_writers". Waiting on the reader side is what makes a barrier: a writer
+/// can count a reader that does not yet know it, and a volatile reader never gets what was written before.
 inline constexpr const char* observer_status_prefix = "@observer:";
 
-/// Whether `status` is an observer's readiness for a run that `agents` belong to.
-bool observes_run_of(const msg::AgentStatus& status, const std::vector<std::string>& agents);
+/// Whether `status` is an observer of a run that `agents` belong to whose readers have matched an observation
+/// writer and at least `action_writers` action writers: ready to record it from its first step.
+bool observes_run_of(const msg::AgentStatus& status, const std::vector<std::string>& agents,
+                     std::int64_t action_writers);
 
 struct EnvironmentNodeOptions {
     mw::TransportConfig transport;

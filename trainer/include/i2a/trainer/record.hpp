@@ -66,7 +66,9 @@ struct PlayOptions {
     double rate = 1.0;                ///< multiple of the recorded pace (2: twice as fast); 0: as fast as possible
     /// Pace of steps without a stamp (version 1 files, in-process collection); 0: refuse such a file unless rate 0.
     std::chrono::nanoseconds period{0};
-    /// Wait this long for a reader of i2a/observation before publishing (0: do not wait).
+    /// Wait this long for a reader of i2a/observation before publishing (0: do not wait). A recorder
+    /// (record_topics) is waited for until it says its readers matched these writers (observes_run_of): a
+    /// writer-side match alone can precede the reader's, and the reader would miss the first steps.
     std::chrono::nanoseconds wait_for_reader{std::chrono::seconds(5)};
     bool loop = false;  ///< start again at the end until stopped
     std::function<void(const std::string&)> log;
