@@ -24,9 +24,10 @@ namespace {
 using namespace i2a;
 
 const std::string weights = std::string(I2A_KITCHEN_EXAMPLES) + "/controller.safetensors";
+const char* const shipped_preset = "size1m";  // the sizes the shipped weights were trained with
 
 controller::HyperParams shipped_model(const trainer::ScoreInputs& in) {
-    return trainer::model_for("tiny", in.environment(400)->info(), 0, 16, 384);
+    return trainer::model_for(shipped_preset, in.environment(400)->info(), 0, 16, 384);
 }
 
 // Forwards to a kitchen and records the seed of every reset.
@@ -202,6 +203,7 @@ TEST(KitchenTaskScore, EvalCommandScoresWhenTheEnvironmentOffersTheInputsAndSays
     const kitchen::KitchenTraining k = kitchen::make_kitchen_training();
     trainer::EvalCommandOptions o;
     o.weights = weights;
+    o.preset = shipped_preset;
     o.eval.instructions = 2;
     o.score = short_run(2, 50, 5);
     std::ostringstream with_log;
