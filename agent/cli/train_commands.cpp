@@ -338,7 +338,7 @@ void add_train_commands(CLI::App& app, Action& action) {
         ->required()
         ->check(CLI::ExistingFile);
     e->add_option("--env", ev.env, "Scenario file or environment kind")->capture_default_str();
-    e->add_option("--preset", ev.o.preset, "Model sizes the weights were trained with")->capture_default_str();
+    e->add_option("--preset", ev.o.preset, "Model sizes the weights were trained with (auto: read from the file)")->capture_default_str();
     e->add_option("--embed-dim", ev.o.embed_dim, "Instruction embedding length")
         ->check(CLI::Range(1, 65536))
         ->capture_default_str();

@@ -261,6 +261,28 @@ void Weights::validate(const HyperParams& hp, const std::string& origin) const {
     }
 }
 
+HyperParams model_sizes_in(const std::string& path, HyperParams base) {
+    const auto contents = detail::read_safetensors(path);
+    const std::pair<const char*, int HyperParams::*> sizes[] = {
+        {"i2a.deter", &HyperParams::deter},           {"i2a.hidden", &HyperParams::hidden},
+        {"i2a.units", &HyperParams::units},           {"i2a.stoch", &HyperParams::stoch},
+        {"i2a.classes", &HyperParams::classes},       {"i2a.blocks", &HyperParams::blocks},
+        {"i2a.enc_layers", &HyperParams::enc_layers}, {"i2a.actor_layers", &HyperParams::actor_layers},
+        {"i2a.value_layers", &HyperParams::value_layers}, {"i2a.stop_layers", &HyperParams::stop_layers},
+        {"i2a.value_bins", &HyperParams::value_bins}, {"i2a.cnn_depth", &HyperParams::cnn_depth}};
+    for (const auto& [key, field] : sizes) {
+        const auto it = contents.metadata.find(key);
+        if (it == contents.metadata.end()) continue;
+        char* end = nullptr;
+        const long v = std::strtol(it->second.c_str(), &end, 10);
+        if (it->second.empty() || *end != '\0' || v < 0 || v > 1 << 24) {
+            throw Error(path + ": __metadata__ '" + key + "' is '" + it->second + "', not a size");
+        }
+        base.*field = static_cast<int>(v);
+    }
+    return base;
+}
+
 Weights Weights::load(const std::string& path, const HyperParams& hp, const LoadOptions& options) {
     hp.validate();
     const auto contents = detail::read_safetensors(path);

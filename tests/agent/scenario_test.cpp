@@ -168,5 +168,30 @@ TEST(EnvironmentEnd, OnlyTheEnvironmentOfOnesOwnRunEndsIt) {
     EXPECT_FALSE(ends_run_of(nameless, {"chef_0"}));
 }
 
+// An observer (i2a record) is ready for a run once its readers see an observation writer and as many action writers
+// as the run has agents (each agent writes its own), and only for a run whose agents it names.
+TEST(ObserverStatus, ReadyOnlyForItsOwnRunOnceItsReadersMatchedTheWriters) {
+    msg::AgentStatus ready;
+    ready.agent_id = std::string(observer_status_prefix) + "i2a-record-42";
+    ready.state = msg::AgentState::Running;
+    ready.counters = {{"agent:chef_0", 1}, {"agent:chef_1", 1}, {"observation_writers", 1}, {"action_writers", 2}};
+    EXPECT_TRUE(observes_run_of(ready, {"chef_0", "chef_1"}, 2));
+    EXPECT_TRUE(observes_run_of(ready, {"chef_0"}, 1));
+    EXPECT_FALSE(observes_run_of(ready, {"rover_0"}, 1)) << "another run's recorder";
+    EXPECT_FALSE(observes_run_of(ready, {"chef_0", "chef_1"}, 3)) << "one agent's action writer not matched yet";
+    msg::AgentStatus early = ready;
+    early.counters[2].value = 0;
+    EXPECT_FALSE(observes_run_of(early, {"chef_0", "chef_1"}, 2)) << "the observation writer not matched yet";
+    msg::AgentStatus unsaid = ready;
+    unsaid.counters.resize(2);
+    EXPECT_FALSE(observes_run_of(unsaid, {"chef_0", "chef_1"}, 0)) << "no writer counts at all";
+    msg::AgentStatus agent = ready;
+    agent.agent_id = "chef_0";
+    EXPECT_FALSE(observes_run_of(agent, {"chef_0", "chef_1"}, 2)) << "an agent's status is not an observer's";
+    msg::AgentStatus stopped = ready;
+    stopped.state = msg::AgentState::Stopped;
+    EXPECT_FALSE(observes_run_of(stopped, {"chef_0", "chef_1"}, 2));
+}
+
 }  // namespace
 }  // namespace i2a::agent::testing

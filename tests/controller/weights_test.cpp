@@ -83,6 +83,43 @@ TEST_F(WeightsFile, RoundTripIsBitIdentical) {
     EXPECT_EQ(back.metadata().at("i2a.deter"), std::to_string(hp.deter));
 }
 
+// Weights of another preset run without naming it: the model's sizes come from the file, the environment's
+// (observation, actions) stay the caller's and are checked on load as before.
+TEST_F(WeightsFile, ModelSizesComeFromTheFileAndTheEnvironmentsFromTheCaller) {
+    const HyperParams big = sizes("size1m");
+    const std::string path = dir.file("size1m.safetensors");
+    perturbed_weights(big, 3).save(path);
+    EXPECT_TRUE(fails_with(path, hp, "__metadata__ 'i2a.")) << "a tiny configuration does not load size1m weights";
+    const HyperParams got = model_sizes_in(path, hp);
+    EXPECT_EQ(got.deter, big.deter);
+    EXPECT_EQ(got.hidden, big.hidden);
+    EXPECT_EQ(got.units, big.units);
+    EXPECT_EQ(got.stoch, big.stoch);
+    EXPECT_EQ(got.classes, big.classes);
+    EXPECT_EQ(got.blocks, big.blocks);
+    EXPECT_EQ(got.enc_layers, big.enc_layers);
+    EXPECT_EQ(got.value_bins, big.value_bins);
+    EXPECT_NO_THROW((void)Weights::load(path, got));
+    HyperParams other_env = hp;
+    other_env.obs_dim = hp.obs_dim + 1;
+    const HyperParams mismatched = model_sizes_in(path, other_env);
+    EXPECT_EQ(mismatched.obs_dim, other_env.obs_dim) << "the environment's size is not taken from the file";
+    EXPECT_TRUE(fails_with(path, mismatched, "'i2a.obs_dim'"));
+    // A malformed size names the file and the key.
+    std::string bytes = read_all(path);
+    const std::string key = "\"i2a.deter\":\"" + std::to_string(big.deter) + "\"";
+    const auto at = bytes.find(key);
+    ASSERT_NE(at, std::string::npos);
+    bytes.replace(at + key.size() - 2, 1, "x");
+    write_all(bad, bytes);
+    try {
+        (void)model_sizes_in(bad, hp);
+        ADD_FAILURE() << "no error";
+    } catch (const Error& e) {
+        EXPECT_NE(std::string(e.what()).find(bad + ": __metadata__ 'i2a.deter' is '"), std::string::npos) << e.what();
+    }
+}
+
 TEST_F(WeightsFile, Bf16FileLoadsRounded) {
     const std::string path = dir.file("bf16.safetensors");
     const Weights w = perturbed_weights(hp, 3);

@@ -15,7 +15,7 @@ using Result = i2a::bench::CapturedRun;
 const std::string weights = std::string(I2A_KITCHEN_EXAMPLES) + "/controller.safetensors";
 
 Result eval(const std::string& args) {
-    return i2a::bench::run_captured(std::string(I2A_CLI) + " eval " + weights + " --preset size1m --env kitchen --trials 2 " + args);
+    return i2a::bench::run_captured(std::string(I2A_CLI) + " eval " + weights + " --env kitchen --trials 2 " + args);
 }
 
 // The JSON line of the output (stdout and stderr together).

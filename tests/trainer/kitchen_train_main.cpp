@@ -1,7 +1,7 @@
 // A program (not a test): trains the kitchen controller with the library's train() and evaluates it, or
 // evaluates given weights, or measures the scripted controller on the evaluation's trials (what is achievable).
 //   i2a_kitchen_train train OUT_DIR [key=value ...]     (keys: TrainCommandOptions fields, listed in usage())
-//   i2a_kitchen_train eval WEIGHTS [preset=tiny] [held_out=1] [n=200] [tolerance=2] [max_steps=40]
+//   i2a_kitchen_train eval WEIGHTS [preset=auto] [held_out=1] [n=200] [tolerance=2] [max_steps=40]
 //   i2a_kitchen_train scripted [held_out=1] [n=200] [tolerance=2] [max_steps=40]
 //   i2a_kitchen_train stats REPLAY_FILE                 (labels per sub-task and the cloned actions' entropy)
 #include <cmath>
@@ -193,7 +193,7 @@ int main(int argc, char** argv) {
     if (mode == "eval") {
         trainer::EvalCommandOptions e;
         e.weights = argv[2];
-        e.preset = k.str("preset", "tiny");
+        e.preset = k.str("preset", "auto");
         eval_options(k, e.eval);
         k.done();
         return trainer::eval_command(e, in, std::cout).ok() ? 0 : 1;

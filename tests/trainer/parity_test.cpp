@@ -61,13 +61,13 @@ TEST_P(Parity, EigenControllerMatchesLibtorch) {
     opt.latent_mode = true;
     opt.compute_value = true;
     opt.stop_threshold = 1.0f;  // p_stop is clamped below 1: the instruction stays in force
-    for (controller::SimdPath path :
+    for (controller::SimdPath kernels :
          {controller::SimdPath::portable, controller::SimdPath::avx2, controller::SimdPath::avx512}) {
         // Every path this processor runs (portable always does).
-        if (!controller::simd_path_available(path, controller::Precision::fp32)) continue;
-        const char* simd = controller::to_string(path);
+        if (!controller::simd_path_available(kernels, controller::Precision::fp32)) continue;
+        const char* simd = controller::to_string(kernels);
         controller::ModelOptions mo;
-        mo.simd = path;
+        mo.simd = kernels;
         controller::Controller ctl(controller::Model::create(hp, weights, mo), opt);
 
         std::mt19937_64 rng(7);

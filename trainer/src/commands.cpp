@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <ostream>
 
+#include "i2a/controller/weights.hpp"
 #include "i2a/core/error.hpp"
 #include "i2a/trainer/collect.hpp"
 
@@ -96,7 +97,10 @@ EvalCommandResult eval_command(const EvalCommandOptions& o, const CommandInputs&
         if (inputs.environment == nullptr || inputs.judge == nullptr) {
             throw ConfigError("", 0, "environment", "evaluation needs an environment and its sub-task judge");
         }
-        const auto hp = model_for(o.preset, inputs.environment->info(), o.eval.image_channels, o.cnn_depth, o.embed_dim);
+        const bool from_file = o.preset == "auto";
+        auto hp = model_for(from_file ? "tiny" : o.preset, inputs.environment->info(), o.eval.image_channels,
+                            o.cnn_depth, o.embed_dim);
+        if (from_file) hp = controller::model_sizes_in(o.weights, hp);
         std::unique_ptr<controller::LanguageEncoder> own;
         controller::LanguageEncoder& enc = encoder_for(inputs, static_cast<std::size_t>(hp.embed_dim), own);
         const auto t0 = std::chrono::steady_clock::now();

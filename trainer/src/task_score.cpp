@@ -10,9 +10,9 @@
 
 namespace i2a::trainer {
 
-double ScoreRow::figure(const std::string& name) const {
+double ScoreRow::figure(const std::string& key) const {
     for (const agent::Figure& f : figures) {
-        if (f.first == name) return f.second;
+        if (f.first == key) return f.second;
     }
     return 0.0;
 }

@@ -87,6 +87,14 @@ class Weights {
 /// The sizes as `__metadata__` strings ("i2a.deter" -> "512", ...).
 std::map<std::string, std::string> hparams_metadata(const HyperParams& hp);
 
+/// `base` with the model's own sizes (deter, hidden, units, stoch, classes, blocks, the layer counts, value_bins,
+/// cnn_depth) taken from the `__metadata__` of the weights file at `path`, so that a file can be run without
+/// naming the preset it was trained with. The sizes the environment and the encoder fix (observation, image,
+/// actions, embed_dim) stay base's, and Weights::load then checks them against the file. A size the file does not
+/// record stays base's. Throws i2a::Error naming the file (and the key) for an unreadable file or a value that is
+/// not a positive integer.
+HyperParams model_sizes_in(const std::string& path, HyperParams base);
+
 /// Every setting the forward pass depends on beyond the sizes, as `__metadata__` strings: the latents' unimix
 /// (`i2a.unimix`), the value bins' range (`i2a.value_low`, `i2a.value_high`), the RMSNorm epsilon
 /// (`i2a.norm_eps`), the GRU update-gate bias (`i2a.gru_update_bias`), the observation transform (`i2a.obs_transform`

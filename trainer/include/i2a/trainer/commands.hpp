@@ -47,7 +47,9 @@ CommandStatus annotate_command(const AnnotateCommandOptions& options, const Comm
 
 struct EvalCommandOptions {
     std::string weights;          ///< exported controller weights
-    std::string preset = "tiny";  ///< model sizes (the environment gives the observation and action sizes)
+    /// Model sizes (the environment gives the observation and action sizes); "auto": the sizes recorded in the
+    /// weights file (controller::model_sizes_in), so that any preset's weights run without naming it.
+    std::string preset = "auto";
     int embed_dim = 384;
     int cnn_depth = 16;
     EvalOptions eval;

@@ -71,7 +71,7 @@ struct ScoreRow {
     std::uint64_t actions_digest = 0;    ///< FNV-1a over every action taken: tells two runs' behaviour apart
 
     /// The mean of figure `name`; 0 when the environment does not report it.
-    double figure(const std::string& name) const;
+    double figure(const std::string& key) const;
 };
 
 struct TaskScore {
