@@ -454,12 +454,15 @@ PlayStats play_topics(const PlayOptions& o, const std::atomic<bool>* stop) {
         // No recorder heard this long after a reader matched: the reader is something else (a controller).
         const auto unheard_until = Clock::now() + std::min<Clock::duration>(o.wait_for_reader / 2, 2s);
         bool heard = false;
+        mw::WaitSet arrivals;
+        arrivals.attach(statuses);
+        std::vector<std::size_t> ready;
         while (any && !recorder && Clock::now() < until && (heard || Clock::now() < unheard_until)) {
+            arrivals.wait(ready, 50ms);
             while (statuses.take_one(s)) {
                 heard = heard || s.agent_id.rfind(agent::observer_status_prefix, 0) == 0;
                 recorder = recorder || agent::observes_run_of(s, ids, 1);
             }
-            std::this_thread::sleep_for(20ms);
         }
         if (recorder && o.log) o.log("a recorder is ready");
         if (!any) {
